@@ -130,4 +130,40 @@ TetMesh make_box_mesh(double lx_mm, double ly_mm, double lz_mm, int nx, int ny, 
   return m;
 }
 
+TetMesh submesh(const TetMesh& mesh, const std::function<bool(int label)>& keep,
+                std::vector<int>* node_map) {
+  std::vector<int> new_index(mesh.num_points(), -1), old_index, cells;
+  for (int c = 0; c < mesh.num_cells(); ++c)
+    if (keep(mesh.labels[c])) cells.push_back(c);
+  TetMesh out;
+  out.cells.resize(mesh.nodes_per_cell(), static_cast<Eigen::Index>(cells.size()));
+  for (size_t j = 0; j < cells.size(); ++j) {
+    for (int k = 0; k < mesh.nodes_per_cell(); ++k) {
+      int& n = new_index[mesh.cells(k, cells[j])];
+      if (n < 0) {
+        n = static_cast<int>(old_index.size());
+        old_index.push_back(mesh.cells(k, cells[j]));
+      }
+      out.cells(k, static_cast<Eigen::Index>(j)) = n;
+    }
+    out.labels.push_back(mesh.labels[cells[j]]);
+  }
+  out.points.resize(3, static_cast<Eigen::Index>(old_index.size()));
+  for (size_t i = 0; i < old_index.size(); ++i)
+    out.points.col(static_cast<Eigen::Index>(i)) = mesh.points.col(old_index[i]);
+  for (const auto& [name, f] : mesh.point_data) {
+    Eigen::MatrixXd g(f.rows(), static_cast<Eigen::Index>(old_index.size()));
+    for (size_t i = 0; i < old_index.size(); ++i)
+      g.col(static_cast<Eigen::Index>(i)) = f.col(old_index[i]);
+    out.point_data[name] = std::move(g);
+  }
+  for (const auto& [name, f] : mesh.cell_data) {
+    Eigen::MatrixXd g(f.rows(), static_cast<Eigen::Index>(cells.size()));
+    for (size_t j = 0; j < cells.size(); ++j) g.col(static_cast<Eigen::Index>(j)) = f.col(cells[j]);
+    out.cell_data[name] = std::move(g);
+  }
+  if (node_map) *node_map = std::move(old_index);
+  return out;
+}
+
 } // namespace beatfield

@@ -1,5 +1,6 @@
 #pragma once
 #include <Eigen/Core>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -33,6 +34,11 @@ struct TetMesh {
 // Quadratic mesh from a linear one: one new node per edge at its midpoint, shared between cells.
 // Point fields are interpolated linearly to the new nodes; cell fields and labels are kept.
 TetMesh make_quadratic(const TetMesh& linear);
+
+// The cells whose label satisfies `keep`, with compact node numbering; point and cell fields are
+// carried over. `node_map` (optional) receives, per new node, its index in `mesh`.
+TetMesh submesh(const TetMesh& mesh, const std::function<bool(int label)>& keep,
+                std::vector<int>* node_map = nullptr);
 
 // Checks a connectivity table (nodes_per_entity x entities) with its labels and fields against
 // the point count; throws FileError(source) naming the first bad entity or field.

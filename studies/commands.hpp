@@ -6,6 +6,7 @@ namespace beatfield {
 // Each registers one subcommand (and its own subcommands) on the beatfield program.
 void register_beat_command(CLI::App& app);
 void register_mesh_command(CLI::App& app);
+void register_model_command(CLI::App& app);
 void register_config_command(CLI::App& app);
 void register_bench_command(CLI::App& app);
 void register_ep_command(CLI::App& app);

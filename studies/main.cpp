@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   beatfield::register_beat_command(app);
   beatfield::register_mesh_command(app);
+  beatfield::register_model_command(app);
   beatfield::register_config_command(app);
   beatfield::register_ep_command(app);
   beatfield::register_forward_command(app);

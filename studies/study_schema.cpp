@@ -56,6 +56,42 @@ const Schema& study_schema() {
                          "target conduction velocity across fibres"));
     s.add({"ep.cache_dir", std::string("runs/cache"), "",
            "folder of cached calibrations (conductivities per model, dx, dt)"});
+    s.add(choice_setting("model.preset", "default", {"coarse", "default", "fine"},
+                         "built-in heart-in-torso resolution (coarse: tests and CI)"));
+    s.add(number_setting("model.heart_mm", 0.0, "mm", 0, 50,
+                         "element size of the myocardium = EP resolution (0: preset)"));
+    s.add(number_setting("model.torso_mm", 0.0, "mm", 0, 200,
+                         "element size of the torso (0: preset)"));
+    s.add(number_setting("model.mech_mm", 0.0, "mm", 0, 50,
+                         "element size of the quadratic mechanics mesh (0: preset)"));
+    s.add(number_setting("model.layer_mm", 3.0, "mm", 0.5, 30,
+                         "pericardial layer between the epicardium and the cavity wall"));
+    s.add(number_setting("model.azimuth_deg", 45.0, "deg", 0, 90,
+                         "long axis: angle from the sagittal plane toward the left"));
+    s.add(number_setting("model.elevation_deg", 30.0, "deg", 0, 90,
+                         "long axis: angle below the transverse plane"));
+    s.add(number_setting("model.endo_helix_deg", 60.0, "deg", -90, 90,
+                         "helix angle at the endocardium"));
+    s.add(number_setting("model.epi_helix_deg", -60.0, "deg", -90, 90,
+                         "helix angle at the epicardium"));
+    s.add({"model.cache_dir", std::string("runs/cache"), "",
+           "folder of built models, one per settings hash"});
+    // Passive-tissue conductivities at low frequency (the myocardium uses the EP tensors).
+    const std::pair<const char*, std::pair<double, const char*>> sigma[] = {
+        {"blood", {0.67, "Geddes and Baker 1967"}},
+        {"lungs", {0.04, "Gabriel et al. 1996, inflated lung"}},
+        {"liver", {0.03, "Gabriel et al. 1996"}},
+        {"bone", {0.011, "Akhtari et al. 2002, cancellous and cortical combined"}},
+        {"fat", {0.025, "Gabriel et al. 1996"}},
+        {"torso", {0.2, "common bulk value of ECG torso models: muscle, fat, connective tissue"}},
+        {"pericardial_layer", {0.2, "pericardial fluid and connective tissue, taken as torso"}},
+        {"surrounding_tissue", {0.2, "mediastinal connective tissue, taken as torso"}},
+        {"valve_plane", {0.2, "fibrous annulus, taken as connective tissue"}},
+        {"vessel_wall", {0.2, "connective tissue"}},
+    };
+    for (const auto& [name, v] : sigma)
+      s.add(number_setting(std::string("conductivity.") + name + "_S_per_m", v.first, "S/m", 1e-6,
+                           100, std::string("conductivity (") + v.second + ")"));
     s.add(choice_setting(
         "validate.alignment", "xcorr", {"xcorr", "qrs-onset"},
         "align by the best mean correlation within the lag window, or by QRS onset"));

@@ -187,3 +187,23 @@ TEST(Cli, AFailedRunIsMarkedInItsManifest) {
   EXPECT_NE(json_of(dir / "f/manifest.json")["status"].get<std::string>().find("failed"),
             std::string::npos);
 }
+
+TEST(Cli, ModelBuildWritesMeshesPreviewAndMetrics) {
+  const auto dir = beatfield::test::temp_dir("cli");
+  const auto out = dir / "model";
+  ASSERT_EQ(run("model build --preset coarse --quiet --out " + out.string(), dir / "log.txt"), 0)
+      << beatfield::test::read_text(dir / "log.txt");
+  for (const char* f : {"conductor.vtu", "ep.vtu", "mechanics.vtu", "electrodes.csv", "model.json",
+                        "preview.png", "manifest.json"})
+    EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  const auto m = json_of(out / "metrics.json");
+  EXPECT_GT(m["lv_cavity_ml"].get<double>(), 110);
+  EXPECT_LT(m["lv_cavity_ml"].get<double>(), 150);
+  EXPECT_GT(m["ra_cavity_ml"].get<double>(), 60);
+  EXPECT_EQ(m["inverted_cells"].get<int>(), 0);
+  EXPECT_GT(m["ep_nodes"].get<int>(), 1000);
+  EXPECT_GT(m["mech_nodes"].get<int>(), m["mech_tets"].get<int>()); // P2: more nodes than tets
+  EXPECT_GT(m["conductor_nodes"].get<int>(), m["ep_nodes"].get<int>());
+  EXPECT_GT(m["min_dihedral_deg"].get<double>(), 0.5);
+  EXPECT_EQ(m["la_openings"].get<int>(), 4);
+}

@@ -1,5 +1,7 @@
 #include "test_helpers.hpp"
 
+#include <Eigen/Dense>
+#include <algorithm>
 #include <fstream>
 #include <gtest/gtest.h>
 #include <sstream>
@@ -34,6 +36,22 @@ std::string read_text(const std::filesystem::path& file) {
 
 void write_text(const std::filesystem::path& file, const std::string& text) {
   std::ofstream(file, std::ios::binary) << text;
+}
+
+double point_triangle_distance(const Eigen::Vector3d& x, const Eigen::Vector3d& a,
+                               const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  // Minimise |a + s (b - a) + t (c - a) - x| over the triangle: the unconstrained minimum when
+  // it lies inside, else the nearest of the three edges.
+  const Eigen::Vector3d e0 = b - a, e1 = c - a, d = a - x;
+  Eigen::Matrix2d G;
+  G << e0.dot(e0), e0.dot(e1), e0.dot(e1), e1.dot(e1);
+  const Eigen::Vector2d st = G.ldlt().solve(Eigen::Vector2d(-e0.dot(d), -e1.dot(d)));
+  if (st.minCoeff() >= 0 && st.sum() <= 1) return (d + st[0] * e0 + st[1] * e1).norm();
+  auto segment = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
+    const double t = std::clamp((x - p).dot(q - p) / (q - p).squaredNorm(), 0.0, 1.0);
+    return (p + t * (q - p) - x).norm();
+  };
+  return std::min({segment(a, b), segment(b, c), segment(c, a)});
 }
 
 } // namespace beatfield::test

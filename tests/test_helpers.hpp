@@ -14,6 +14,10 @@ std::filesystem::path temp_dir(const std::string& name);
 // is unstructured but valid (P1; elevate with make_quadratic for straight-sided P2).
 TetMesh perturbed_box(int n, double fraction, unsigned seed);
 
+// Euclidean distance from x to the triangle (a, b, c), mm.
+double point_triangle_distance(const Eigen::Vector3d& x, const Eigen::Vector3d& a,
+                               const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
 std::string read_text(const std::filesystem::path& file);
 void write_text(const std::filesystem::path& file, const std::string& text);
 
