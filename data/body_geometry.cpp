@@ -51,10 +51,17 @@ int BodyGeometry::label(const Eigen::Vector3d& b) const {
   return torso.label(b);
 }
 
+bool BodyGeometry::on_vessel_end(const Eigen::Vector3d& b, double tolerance_mm) const {
+  const Eigen::Vector3d h = pose.to_heart(b);
+  for (const auto& v : heart.vessels)
+    if ((h - v.root).dot(v.direction) > v.length_mm - tolerance_mm &&
+        v.outer_distance(h) < tolerance_mm)
+      return true;
+  return false;
+}
+
 Eigen::AlignedBox3d BodyGeometry::torso_bounds() const {
-  const double w = torso.chest_half_width_mm,
-               d = std::max(torso.chest_half_depth_mm, torso.waist_half_depth_mm);
-  return {Eigen::Vector3d(-w - 2, -d - 2, -1), Eigen::Vector3d(w + 2, d + 2, torso.height_mm + 1)};
+  return torso.bounds();
 }
 
 Eigen::AlignedBox3d BodyGeometry::heart_bounds() const {

@@ -29,26 +29,50 @@ struct HeartPose {
 };
 HeartPose place_heart(const HeartShape& heart, const TorsoShape& torso, const HeartPlacement& at);
 
+// What the model builder needs from a heart-in-torso geometry (built-in or imported), in the
+// body frame (LPS, mm).
+class ModelGeometry {
+public:
+  virtual ~ModelGeometry() = default;
+  virtual int label(const Eigen::Vector3d& body_point) const = 0; // conductor regions
+  // The mechanics domain: heart tissue, blood pools and the surrounding shell; 0 elsewhere.
+  virtual int heart_label(const Eigen::Vector3d& body_point) const = 0;
+  // Estimated distance from the heart's outer surface (mm, negative inside the heart).
+  virtual double envelope_distance(const Eigen::Vector3d& body_point) const = 0;
+  // Whether a point of a vessel wall lies on the cut end of its stub (a Dirichlet end).
+  virtual bool on_vessel_end(const Eigen::Vector3d& body_point, double tolerance_mm) const = 0;
+  virtual Eigen::AlignedBox3d torso_bounds() const = 0;
+  virtual Eigen::AlignedBox3d heart_bounds() const = 0; // heart plus shell
+  virtual Eigen::Vector3d apex_mm() const = 0;          // epicardial LV apex
+  virtual Eigen::Vector3d long_axis() const = 0;        // unit, apex to base
+  virtual const TorsoShape& torso_shape() const = 0;
+  virtual double layer_thickness_mm() const = 0;
+  virtual double shell_thickness_mm() const = 0;
+};
+
 // The whole heart-in-torso: heart, the pericardial layer around it (the gap that is remeshed
 // when the heart moves), a shell of surrounding tissue whose inner surface is the fixed cavity
 // wall, and the torso organs.
-struct BodyGeometry {
+struct BodyGeometry : ModelGeometry {
   HeartShape heart;
   TorsoShape torso;
   HeartPose pose;
   double layer_mm = 3; // pericardial layer thickness
   double shell_mm = 8; // surrounding tissue thickness
 
-  int label(const Eigen::Vector3d& body_point) const;
-  // Heart and surrounding shell only (the mechanics domain, with blood pools): layer, torso and
-  // organs are outside.
-  int heart_label(const Eigen::Vector3d& body_point) const;
-  // Estimated distance from the heart's outer surface (mm, negative inside the heart).
-  double envelope_distance(const Eigen::Vector3d& body_point) const {
+  int label(const Eigen::Vector3d& body_point) const override;
+  int heart_label(const Eigen::Vector3d& body_point) const override;
+  double envelope_distance(const Eigen::Vector3d& body_point) const override {
     return heart.envelope_distance(pose.to_heart(body_point));
   }
-  Eigen::AlignedBox3d torso_bounds() const;
-  Eigen::AlignedBox3d heart_bounds() const; // heart plus shell
+  bool on_vessel_end(const Eigen::Vector3d& body_point, double tolerance_mm) const override;
+  Eigen::AlignedBox3d torso_bounds() const override;
+  Eigen::AlignedBox3d heart_bounds() const override;
+  Eigen::Vector3d apex_mm() const override { return pose.to_body(heart.apex()); }
+  Eigen::Vector3d long_axis() const override { return pose.rotation.col(2); }
+  const TorsoShape& torso_shape() const override { return torso; }
+  double layer_thickness_mm() const override { return layer_mm; }
+  double shell_thickness_mm() const override { return shell_mm; }
 };
 
 } // namespace beatfield::data

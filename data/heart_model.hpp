@@ -66,6 +66,10 @@ struct HeartModel {
 // Builds the model (CGAL meshing, fibres, node sets, electrodes). `log` gets progress lines.
 HeartModel build_model(const ModelSettings& settings,
                        const std::function<void(const std::string&)>& log = {});
+// The same from any geometry (imported anatomy); mesh sizes and fibre rule from `settings`.
+HeartModel build_model(const ModelGeometry& geometry, const ModelSettings& settings,
+                       const std::string& name, const std::string& hash,
+                       const std::function<void(const std::string&)>& log = {});
 
 // Model folder: conductor.vtu, ep.vtu, mechanics.vtu, electrodes.csv, model.json (node sets,
 // cavities, axis, hash). read_model throws FileError naming the file that is missing or bad.

@@ -137,7 +137,7 @@ struct MechanicsParts {
   std::vector<Cavity> cavities;
 };
 
-MechanicsParts build_mechanics(const BodyGeometry& g, const ModelSettings& s) {
+MechanicsParts build_mechanics(const ModelGeometry& g, const ModelSettings& s) {
   ImplicitMeshOptions options;
   options.size_mm = mechanics_sizes(s);
   options.optimise_seconds = s.optimise_seconds;
@@ -149,7 +149,8 @@ MechanicsParts build_mechanics(const BodyGeometry& g, const ModelSettings& s) {
   const LabelledFaces faces = extract_labelled_faces(full);
 
   MechanicsParts parts;
-  std::map<std::string, std::set<int>> sets;
+  std::map<std::string, std::set<int>> sets = {
+      {"epicardium", {}}, {"pericardium", {}}, {"shell_outer", {}}, {"vessel_ends", {}}};
   const std::pair<const char*, int> chambers[] = {
       {"lv", kLvBlood}, {"rv", kRvBlood}, {"la", kLaBlood}, {"ra", kRaBlood}};
   std::map<int, std::vector<int>> cavity_faces;
@@ -163,13 +164,12 @@ MechanicsParts build_mechanics(const BodyGeometry& g, const ModelSettings& s) {
     if (w != -1) continue;
     const Eigen::Vector3d c = face_centroid(full.points, faces.triangles, f);
     if (o == kSurroundingTissue) {
-      add(g.envelope_distance(c) < g.layer_mm + 0.5 * g.shell_mm ? "pericardium" : "shell_outer");
+      add(g.envelope_distance(c) < g.layer_thickness_mm() + 0.5 * g.shell_thickness_mm()
+              ? "pericardium"
+              : "shell_outer");
     } else if (is_heart_solid(o)) {
       add("epicardium");
-      const Eigen::Vector3d h = g.pose.to_heart(c);
-      for (const auto& v : g.heart.vessels)
-        if (o == kVesselWall && (h - v.root).dot(v.direction) > v.length_mm - tolerance)
-          add("vessel_ends");
+      if (o == kVesselWall && g.on_vessel_end(c, tolerance)) add("vessel_ends");
     }
   }
   for (const auto& [name, label] : chambers) {
@@ -262,17 +262,23 @@ std::string model_hash(const ModelSettings& s) {
 }
 
 HeartModel build_model(const ModelSettings& s, const std::function<void(const std::string&)>& log) {
+  BodyGeometry g = s.geometry;
+  g.pose = place_heart(g.heart, g.torso, s.placement);
+  return build_model(g, s, "built-in-" + s.preset, model_hash(s), log);
+}
+
+HeartModel build_model(const ModelGeometry& g, const ModelSettings& s, const std::string& name,
+                       const std::string& hash,
+                       const std::function<void(const std::string&)>& log) {
   using clock = std::chrono::steady_clock;
   auto say = [&](const std::string& m) {
     if (log) log(m);
   };
-  BodyGeometry g = s.geometry;
-  g.pose = place_heart(g.heart, g.torso, s.placement);
   HeartModel model;
-  model.name = "built-in-" + s.preset;
-  model.hash = model_hash(s);
-  model.long_axis = g.pose.rotation.col(2);
-  model.apex_mm = g.pose.to_body(g.heart.apex());
+  model.name = name;
+  model.hash = hash;
+  model.long_axis = g.long_axis();
+  model.apex_mm = g.apex_mm();
 
   auto t0 = clock::now();
   ImplicitMeshOptions options;
@@ -335,7 +341,7 @@ HeartModel build_model(const ModelSettings& s, const std::function<void(const st
   }
   say("mechanics meshed in " +
       std::to_string(std::chrono::duration<double>(clock::now() - t2).count()) + " s");
-  model.electrodes = place_electrodes(g.torso);
+  model.electrodes = place_electrodes(g.torso_shape());
   return model;
 }
 

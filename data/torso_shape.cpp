@@ -37,6 +37,12 @@ bool TorsoShape::inside(const Eigen::Vector3d& p) const {
   return p.z() > 0 && p.z() < height_mm && section_radius(p) < 1;
 }
 
+Eigen::AlignedBox3d TorsoShape::bounds() const {
+  const double w = std::max(chest_half_width_mm, waist_half_width_mm) + 2;
+  const double d = std::max(chest_half_depth_mm, waist_half_depth_mm) + 2;
+  return {Eigen::Vector3d(-w, -d, -1), Eigen::Vector3d(w, d, height_mm + 1)};
+}
+
 Eigen::Vector3d TorsoShape::surface_point(double z, double dx, double dy) const {
   // The radius function is homogeneous of degree 1 in (x, y): scale the direction onto it.
   const Eigen::Vector3d d(dx, dy, 0);

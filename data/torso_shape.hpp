@@ -2,6 +2,7 @@
 #include "data/heart_shape.hpp"
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace beatfield::data {
 
@@ -28,6 +29,7 @@ struct TorsoShape {
   // Superellipse radius function: < 1 inside the cross-section at height z.
   double section_radius(const Eigen::Vector3d& p) const;
   bool inside(const Eigen::Vector3d& p) const;
+  Eigen::AlignedBox3d bounds() const; // a box holding the whole torso
   // Point of the body surface at height z in the horizontal direction (dx, dy) from the midline.
   Eigen::Vector3d surface_point(double z, double dx, double dy) const;
   double anterior_surface_y(double x, double z) const; // y of the front surface (y < 0)

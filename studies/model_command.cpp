@@ -1,6 +1,8 @@
 #include "core/error.hpp"
+#include "core/io/mesh_files.hpp"
 #include "core/mesh_measures.hpp"
 #include "core/run_folder.hpp"
+#include "data/imported_heart.hpp"
 #include "data/model_labels.hpp"
 #include "studies/command_options.hpp"
 #include "studies/commands.hpp"
@@ -9,6 +11,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <sstream>
 
 namespace beatfield {
 namespace {
@@ -54,6 +57,36 @@ void report_model(const data::HeartModel& m, RunFolder& run, bool quiet) {
                           {"mechanics", {m.mechanics.num_points(), m.mechanics.num_cells()}}});
 }
 
+// Writes a built or imported model into the run folder and reports it.
+void finish_model(const data::HeartModel& m, RunFolder& run, double seconds, bool quiet) {
+  {
+    RunFolder::Stage stage(run, "write");
+    data::write_model(m, run.path());
+    write_model_preview(run.file("preview.png"), m);
+  }
+  run.set_metric("build_seconds", seconds);
+  run.set_info("model_hash", m.hash);
+  report_model(m, run, quiet);
+  if (!quiet)
+    std::printf("built %s in %.1f s -> %s (conductor.vtu, ep.vtu, mechanics.vtu, "
+                "electrodes.csv, model.json, preview.png)\n",
+                m.name.c_str(), seconds, run.path().string().c_str());
+  run.finish("completed");
+}
+
+// "name=FILE,name=FILE" -> map.
+std::map<std::string, std::filesystem::path> named_files(const std::string& list) {
+  std::map<std::string, std::filesystem::path> out;
+  std::stringstream in(list);
+  for (std::string item; std::getline(in, item, ',');) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
+      throw Error("--surfaces: expected LABEL_NAME=FILE, got '" + item + "'");
+    out[item.substr(0, eq)] = item.substr(eq + 1);
+  }
+  return out;
+}
+
 } // namespace
 
 void register_model_command(CLI::App& app) {
@@ -81,22 +114,69 @@ void register_model_command(CLI::App& app) {
         if (!o.quiet) std::printf("%s\n", line.c_str());
       });
     }
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    {
-      RunFolder::Stage stage(run, "write");
-      data::write_model(m, run.path());
-      write_model_preview(run.file("preview.png"), m);
-    }
-    run.set_metric("build_seconds", seconds);
-    run.set_info("model_hash", m.hash);
-    report_model(m, run, o.quiet);
-    if (!o.quiet)
-      std::printf("built %s in %.1f s -> %s (conductor.vtu, ep.vtu, mechanics.vtu, "
-                  "electrodes.csv, model.json, preview.png)\n",
-                  m.name.c_str(), seconds, run.path().string().c_str());
-    run.finish("completed");
+    finish_model(m, run,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                 o.quiet);
   });
-}
+
+  struct Import {
+    CommandOptions opts;
+    std::string preset, surfaces;
+    std::filesystem::path mesh;
+    double annulus_mm = 0;
+    bool close_holes = false;
+  };
+  auto im = std::make_shared<Import>();
+  CLI::App* import = model->add_subcommand(
+      "import", "build the model structure around your own heart: closed chamber surfaces or a "
+                "labelled volume mesh, placed in the parametric torso");
+  import->add_option("--surfaces", im->surfaces,
+                     "closed surfaces (STL/PLY/VTK/VTP) as LABEL=FILE,...: lv_myocardium, "
+                     "rv_myocardium, la_myocardium, ra_myocardium (walls), lv_blood ... ra_blood");
+  import
+      ->add_option("--mesh", im->mesh,
+                   "labelled volume mesh (.vtu .msh) in model labels: 1-4 LV RV LA RA "
+                   "myocardium, 11-14 their blood pools")
+      ->check(CLI::ExistingFile);
+  import->add_option("--preset", im->preset, "mesh sizes: coarse, default or fine")
+      ->check(CLI::IsMember({"coarse", "default", "fine"}));
+  import->add_option("--annulus-mm", im->annulus_mm,
+                     "atrial tissue this close to a ventricle becomes passive annulus (default "
+                     "1.6 element sizes)");
+  import->add_flag("--close-holes", im->close_holes,
+                   "fill the holes of open surfaces and drop stray fragments (walls given as "
+                   "epicardium + endocardium; their inner part becomes the blood pool)");
+  im->opts.add_to(*import);
+  import->callback([im] {
+    if (im->surfaces.empty() == im->mesh.empty())
+      throw Error("model import: give either --surfaces or --mesh");
+  CommandOptions o = im->opts;
+  if (!im->preset.empty()) o.sets.push_back("model.preset=" + im->preset);
+  const Config config = o.resolve();
+  RunFolder run("model-import", o.out, command_line());
+  run.set_config(config);
+  const auto start = std::chrono::steady_clock::now();
+  data::HeartSurfaces heart =
+      im->mesh.empty()
+          ? data::read_heart_surfaces(named_files(im->surfaces))
+          : data::heart_surfaces_from_mesh(io::read_tet_mesh(im->mesh), im->mesh.string());
+  heart.close_holes = im->close_holes;
+  const data::ModelSettings s = model_settings(config);
+  const data::ImportedGeometry g(heart, s.geometry.torso, s.placement, s.geometry.layer_mm,
+                                 s.geometry.shell_mm,
+                                 im->annulus_mm > 0 ? im->annulus_mm : 1.6 * s.heart_mm);
+  data::HeartModel m;
+  {
+    RunFolder::Stage stage(run, "build");
+    m = data::build_model(g, s, "imported", "imported-" + data::model_hash(s),
+                          [&](const std::string& line) {
+                            if (!o.quiet) std::printf("%s\n", line.c_str());
+                          });
+  }
+  finish_model(m, run,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+               o.quiet);
+});
+} // namespace beatfield
 
 } // namespace beatfield

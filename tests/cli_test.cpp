@@ -207,3 +207,41 @@ TEST(Cli, ModelBuildWritesMeshesPreviewAndMetrics) {
   EXPECT_GT(m["min_dihedral_deg"].get<double>(), 0.5);
   EXPECT_EQ(m["la_openings"].get<int>(), 4);
 }
+
+TEST(Cli, ModelImportOfTheStrocchiHeartGivesAValidModel) {
+  const std::filesystem::path s =
+      std::filesystem::path(BEATFIELD_SHARED_DATA) / "anatomy/strocchi2020_case01_four_chamber";
+  if (!std::filesystem::exists(s)) GTEST_SKIP() << "no shared anatomy data at " << s;
+  const auto dir = beatfield::test::temp_dir("cli");
+  const std::string walls =
+      "lv_myocardium=" + (s / "extracted_regions_left_ventricle.vtk").string() +
+      ",rv_myocardium=" + (s / "extracted_regions_right_ventricle.vtk").string() +
+      ",la_myocardium=" + (s / "extracted_regions_left_atrium.vtk").string() +
+      ",ra_myocardium=" + (s / "extracted_regions_right_atrium.vtk").string();
+  // The Strocchi walls are open (epicardium and endocardium with holes at the valves): without
+  // --close-holes that is an error naming the file.
+  ASSERT_NE(run("model import --quiet --surfaces " + walls + " --out " + (dir / "open").string(),
+                dir / "open.txt"),
+            0);
+  const std::string open_log = beatfield::test::read_text(dir / "open.txt");
+  EXPECT_NE(open_log.find("extracted_regions_left_ventricle.vtk"), std::string::npos) << open_log;
+  EXPECT_NE(open_log.find("open"), std::string::npos) << open_log;
+  // With holes closed, at a crude resolution that keeps the test short.
+  const auto out = dir / "model";
+  ASSERT_EQ(run("model import --quiet --close-holes --surfaces " + walls +
+                    " --set model.preset=coarse --set model.heart_mm=5 --set model.torso_mm=40 "
+                    "--set model.mech_mm=10 --out " +
+                    out.string(),
+                dir / "log.txt"),
+            0)
+      << beatfield::test::read_text(dir / "log.txt");
+  const auto m = json_of(out / "metrics.json");
+  EXPECT_EQ(m["inverted_cells"].get<int>(), 0);
+  // Myocardial volumes of the patient: all four walls meshed (LV about 170 mL at 2 mm).
+  EXPECT_NEAR(m["lv_myocardium_ml"].get<double>(), 170, 25);
+  for (const char* w : {"rv_myocardium_ml", "la_myocardium_ml", "ra_myocardium_ml", "lv_blood_ml"})
+    EXPECT_GT(m[w].get<double>(), 10) << w;
+  // The LV cavity from the mechanics mesh agrees with the conductor's blood pool.
+  EXPECT_NEAR(m["lv_cavity_ml"].get<double>() / m["lv_blood_ml"].get<double>(), 1, 0.05);
+  EXPECT_GT(m["ep_nodes"].get<int>(), 1000);
+}
