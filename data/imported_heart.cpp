@@ -93,7 +93,13 @@ HeartSurfaces heart_surfaces_from_mesh(const TetMesh& mesh, const std::string& s
       if ((faces.owner_label[f] == label) != (faces.neighbour_label[f] == label))
         which.push_back(f);
     if (which.empty()) continue;
-    h.by_label[label] = make_surface(mesh, faces, which);
+    SurfaceMesh surface = make_surface(mesh, faces, which);
+    // Faces point out of their owner; turn those owned by the other side outward from `label`.
+    for (size_t j = 0; j < which.size(); ++j)
+      if (faces.owner_label[which[j]] != label)
+        std::swap(surface.triangles(1, static_cast<Eigen::Index>(j)),
+                  surface.triangles(2, static_cast<Eigen::Index>(j)));
+    h.by_label[label] = std::move(surface);
     h.source[label] = source + " (boundary of label " + std::to_string(label) + ")";
   }
   if (!h.by_label.count(kLvMyocardium) || !h.by_label.count(kRvMyocardium))

@@ -5,6 +5,7 @@
 #include "core/surface.hpp"
 #include "data/body_geometry.hpp"
 #include "data/heart_model.hpp"
+#include "data/imported_heart.hpp"
 #include "data/model_labels.hpp"
 #include "data/nearest_points.hpp"
 #include "studies/model_cache.hpp"
@@ -263,6 +264,22 @@ TEST(BuiltInModel, BuildIsDeterministic) {
   // Fibres come from threaded assembly (atomic adds in any order): equal to round-off.
   EXPECT_LT((a.ep.point_data.at("fibre") - b.ep.point_data.at("fibre")).cwiseAbs().maxCoeff(),
             1e-9);
+}
+
+TEST(ModelImport, LabelledVolumeMeshGivesClosedRegionSurfaces) {
+  // Import path (a): the built-in conductor as a labelled volume mesh. Each region's boundary must
+  // be a closed surface enclosing exactly that region's volume (divergence theorem).
+  const HeartModel& m = coarse_model();
+  const HeartSurfaces h = heart_surfaces_from_mesh(m.conductor, "conductor.vtu");
+  const auto v = volume_per_label(m.conductor);
+  for (int label : {kLvMyocardium, kRvMyocardium, kLaMyocardium, kRaMyocardium, kLvBlood}) {
+    ASSERT_TRUE(h.by_label.count(label)) << label;
+    EXPECT_NEAR(std::abs(enclosed_volume(h.by_label.at(label))) / v.at(label), 1.0, 1e-9) << label;
+  }
+  TetMesh no_lv = m.conductor;
+  for (int& l : no_lv.labels)
+    if (l == kLvMyocardium) l = kTorso;
+  EXPECT_THROW(heart_surfaces_from_mesh(no_lv, "x.vtu"), FileError);
 }
 
 } // namespace
