@@ -18,7 +18,7 @@ struct ModelSettings {
   BodyGeometry geometry;
   HeartPlacement placement;
   FibreRule fibres;
-  double heart_mm = 3;      // myocardium, valves, vessel walls, fat, layer (EP resolution)
+  double heart_mm = 2;      // myocardium, valves, vessel walls, fat, layer (EP resolution)
   double blood_mm = 6;      // blood pools of the conductor
   double shell_size_mm = 5; // surrounding tissue of the conductor
   double torso_mm = 20;     // torso and organs

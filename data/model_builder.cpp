@@ -212,7 +212,7 @@ ModelSettings model_preset(const std::string& name) {
   s.preset = name;
   if (name == "coarse") return s;
   if (name == "default") {
-    s.heart_mm = 2;
+    s.heart_mm = 1.5;
     s.blood_mm = 4;
     s.shell_size_mm = 4;
     s.torso_mm = 14;
@@ -220,7 +220,7 @@ ModelSettings model_preset(const std::string& name) {
     return s;
   }
   if (name == "fine") {
-    s.heart_mm = 1;
+    s.heart_mm = 0.8;
     s.blood_mm = 2.5;
     s.shell_size_mm = 3;
     s.torso_mm = 10;

@@ -2,6 +2,7 @@
 
 #include "core/error.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -35,17 +36,30 @@ CvCalibration calibrate_conduction_velocity(const IonicModel& model, double dx,
   const double target[2] = {target_along, target_across};
   double cv[2] = {0, 0};
   for (int dir = 0; dir < 2; ++dir) {
+    // Secant steps on log CV = p log sigma + b: p starts at 1/2 (continuum CV ~ sqrt(sigma)) and
+    // is then measured, since on coarse meshes CV grows faster than sqrt(sigma). Below the
+    // propagation threshold sigma doubles.
+    double previous_sigma = 0, previous_cv = 0;
     int it = 0;
-    for (; it < 12; ++it) {
+    for (int blocked = 0; it < 16; ++it) {
       cv[dir] = strand_conduction_velocity(model, sigma[dir], dx, settings);
-      if (!std::isfinite(cv[dir]) || cv[dir] <= 0)
-        throw Error("CV calibration: no propagation at sigma = " + std::to_string(sigma[dir]) +
-                    " S/m (dx = " + std::to_string(dx) +
-                    " mm); the mesh is too coarse for this model");
+      if (!std::isfinite(cv[dir]) || cv[dir] <= 0) {
+        if (++blocked > 6)
+          throw Error("CV calibration: no propagation up to sigma = " + std::to_string(sigma[dir]) +
+                      " S/m (dx = " + std::to_string(dx) +
+                      " mm); the mesh is too coarse for this model");
+        sigma[dir] *= 2;
+        continue;
+      }
       if (std::abs(cv[dir] / target[dir] - 1) <= tolerance) break;
-      sigma[dir] *= std::pow(target[dir] / cv[dir], 2);
+      double p = 0.5;
+      if (previous_sigma > 0 && std::abs(std::log(sigma[dir] / previous_sigma)) > 1e-6)
+        p = std::clamp(std::log(cv[dir] / previous_cv) / std::log(sigma[dir] / previous_sigma), 0.3,
+                       1.5);
+      previous_sigma = sigma[dir], previous_cv = cv[dir];
+      sigma[dir] *= std::pow(target[dir] / cv[dir], 1 / p);
     }
-    if (it == 12) throw Error("CV calibration did not converge within 12 iterations");
+    if (it == 16) throw Error("CV calibration did not converge within 16 iterations");
     c.iterations += it + 1;
   }
   c.sigma_along_S_per_m = sigma[0], c.sigma_across_S_per_m = sigma[1];

@@ -18,9 +18,9 @@ struct CvCalibration {
 };
 
 // Conductivities for which the measured CV along and across fibres is within `tolerance`
-// (relative) of the targets, for this model, mesh spacing and time step. Uses CV ~ sqrt(sigma)
-// as the update (fixed point sigma <- sigma (target / cv)^2); throws Error when it does not
-// converge in 12 iterations or the tissue does not conduct.
+// (relative) of the targets, for this model, mesh spacing and time step. Secant steps in log-log
+// (CV ~ sigma^p, p measured; 1/2 at first); below the propagation threshold sigma doubles. Throws
+// Error when it does not converge in 16 iterations or the tissue does not conduct.
 CvCalibration calibrate_conduction_velocity(const IonicModel& model, double dx_mm,
                                             const MonodomainSettings& settings,
                                             double target_along_mm_per_ms,

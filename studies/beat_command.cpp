@@ -1,6 +1,7 @@
 #include "studies/command_options.hpp"
 #include "studies/commands.hpp"
 #include "studies/diffusion_pipeline.hpp"
+#include "studies/heart_beat.hpp"
 
 #include <iostream>
 
@@ -9,25 +10,32 @@ namespace beatfield {
 void register_beat_command(CLI::App& app) {
   auto opts = std::make_shared<CommandOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "beat", "the main job: one heart beat with ECG outputs (today: the foundation pipeline)");
+      "beat", "the main job: one heart beat on the built-in heart-in-torso with ECG outputs");
   opts->add_to(*cmd);
   cmd->callback([opts] {
     const Config cfg = opts->resolve();
-    std::cerr
-        << "beatfield beat: the coupled beat is not available yet. Missing: the built-in "
-           "heart-in-torso\n"
-           "  model, the whole-heart EP protocol and the reference study's cell and tension "
-           "models,\n"
-           "  mechanics and circulation, and the moving-heart coupling (slab EP, forward problem "
-           "and\n"
-           "  ECG validation exist: see `beatfield ep`, `forward`, `validate`). Running the "
-           "foundation\n"
-           "  pipeline instead: slab mesh -> FE assembly -> one factorization -> implicit passive\n"
-           "  diffusion -> XDMF/HDF5 series.\n";
+    if (!opts->quiet)
+      std::cerr << "beatfield beat: the heart does not contract yet (mechanics, circulation and "
+                   "the moving-heart\n  coupling are still to come): this beat runs on the fixed "
+                   "end-diastatic geometry.\n";
     RunFolder run("beat", opts->out, command_line());
     run.set_config(cfg);
-    run_diffusion_pipeline(cfg, run, opts->quiet);
-    run.finish("completed (foundation pipeline; coupled beat not implemented)");
+    run_heart_beat(cfg, run, opts->quiet);
+    run.finish("completed (fixed geometry: no contraction yet)");
+    std::cout << "run folder: " << run.path().string() << "\n";
+  });
+
+  auto dopts = std::make_shared<CommandOptions>();
+  CLI::App* diffusion = app.add_subcommand(
+      "diffusion",
+      "passive implicit diffusion on a slab: assembly, one factorization, XDMF series");
+  dopts->add_to(*diffusion);
+  diffusion->callback([dopts] {
+    const Config cfg = dopts->resolve();
+    RunFolder run("diffusion", dopts->out, command_line());
+    run.set_config(cfg);
+    run_diffusion_pipeline(cfg, run, dopts->quiet);
+    run.finish("completed");
     std::cout << "run folder: " << run.path().string() << "\n";
   });
 }

@@ -56,6 +56,14 @@ const Schema& study_schema() {
                          "target conduction velocity across fibres"));
     s.add({"ep.cache_dir", std::string("runs/cache"), "",
            "folder of cached calibrations (conductivities per model, dx, dt)"});
+    s.add(number_setting("beat.duration_ms", 600.0, "ms", 1, 1e5, "simulated time of the beat"));
+    s.add(number_setting("beat.output_every_ms", 1.0, "ms", 0.01, 1000,
+                         "interval of ECG samples and BSPM frames"));
+    s.add(number_setting("beat.vm_every_ms", 5.0, "ms", 0.01, 1e5, "interval of Vm snapshots"));
+    s.add(number_setting("beat.av_delay_ms", 120.0, "ms", 0, 1000,
+                         "sinus-node stimulus to the first ventricular root site"));
+    s.add(number_setting("beat.stimulus_uA_per_cm3", 100000.0, "uA/cm^3", 0, 1e8,
+                         "strength of the sinus-node and root-site stimuli (2 ms)"));
     s.add(choice_setting("model.preset", "default", {"coarse", "default", "fine"},
                          "built-in heart-in-torso resolution (coarse: tests and CI)"));
     s.add(number_setting("model.heart_mm", 0.0, "mm", 0, 50,

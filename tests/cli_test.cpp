@@ -32,10 +32,10 @@ TEST(Cli, HelpListsTheSubcommands) {
   EXPECT_NE(run("nonsense", dir / "bad.txt"), 0);
 }
 
-TEST(Cli, BeatRunsThePipelineAndWritesTheRunFolder) {
+TEST(Cli, DiffusionRunsThePipelineAndWritesTheRunFolder) {
   const auto dir = beatfield::test::temp_dir("cli");
   const auto out = dir / "run";
-  ASSERT_EQ(run("beat --quiet --set diffusion.duration_ms=2 --set slab.order=2 --set "
+  ASSERT_EQ(run("diffusion --quiet --set diffusion.duration_ms=2 --set slab.order=2 --set "
                 "slab.resolution_mm=1 --out " +
                     out.string(),
                 dir / "log.txt"),
@@ -244,4 +244,41 @@ TEST(Cli, ModelImportOfTheStrocchiHeartGivesAValidModel) {
   // The LV cavity from the mechanics mesh agrees with the conductor's blood pool.
   EXPECT_NEAR(m["lv_cavity_ml"].get<double>() / m["lv_blood_ml"].get<double>(), 1, 0.05);
   EXPECT_GT(m["ep_nodes"].get<int>(), 1000);
+}
+
+TEST(Cli, BeatOnTheCoarseModelGivesAPhysiologicalQrs) {
+  // Whole-heart EP (sinus node, 120 ms AV delay, endocardial root sites) and the torso forward
+  // problem every millisecond, on the coarse built-in model with its fixed geometry.
+  const auto dir = beatfield::test::temp_dir("cli");
+  const auto out = dir / "beat";
+  const std::string cache = BEATFIELD_TEST_CACHE;
+  ASSERT_EQ(run("beat --quiet --set model.preset=coarse --set model.cache_dir=" + cache +
+                    " --set ep.cache_dir=" + cache +
+                    " --set ep.dt_ms=0.05 --set beat.duration_ms=220 --out " + out.string(),
+                dir / "log.txt"),
+            0)
+      << beatfield::test::read_text(dir / "log.txt");
+  for (const char* f :
+       {"leads.csv", "leads.hea", "leads.dat", "ecg.png", "bspm.xdmf", "vm.xdmf", "maps.vtu"})
+    EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  const auto m = json_of(out / "metrics.json");
+  // Every ventricular node activates; total ventricular activation of a healthy heart takes
+  // 60-110 ms (Durrer et al. 1970), which bounds the QRS.
+  EXPECT_EQ(m["ventricular_activated_fraction"].get<double>(), 1.0);
+  EXPECT_GT(m["ventricular_activation_duration_ms"].get<double>(), 60);
+  EXPECT_LT(m["ventricular_activation_duration_ms"].get<double>(), 120);
+  // Normal axis and R progression: QRS upright in II and V5, mainly negative in aVR and V1.
+  const auto ecg = beatfield::ecg::read_ecg_csv(out / "leads.csv");
+  auto qrs_extreme = [&](const char* lead, bool max) {
+    const int c = ecg.lead_index(lead);
+    double v = max ? -1e300 : 1e300;
+    for (int k = 120; k < std::min(ecg.num_samples(), 220); ++k) // QRS window after the AV delay
+      v = max ? std::max(v, ecg.mV(k, c)) : std::min(v, ecg.mV(k, c));
+    return v;
+  };
+  EXPECT_GT(qrs_extreme("II", true), -qrs_extreme("II", false));
+  EXPECT_GT(qrs_extreme("V5", true), -qrs_extreme("V5", false));
+  EXPECT_GT(-qrs_extreme("aVR", false), qrs_extreme("aVR", true));
+  EXPECT_GT(-qrs_extreme("V1", false), qrs_extreme("V1", true));
+  EXPECT_GT(qrs_extreme("II", true), 0.2); // mV
 }

@@ -45,3 +45,37 @@ TEST(TetGenMesher, IntersectingSurfacesAreAClearError) {
   EXPECT_THROW(torso::tetrahedralise({a, b}, {{Eigen::Vector3d(-5, 0, 0), 1, 0}}),
                std::runtime_error);
 }
+
+TEST(TetGenMesher, RetetrahedraliseKeepsEveryInterfaceAndRegionVolume) {
+  // Two-label box, with a disconnected third region: every label keeps its volume to round-off,
+  // the interface triangles are kept as they are, and sizes are honoured.
+  TetMesh m = make_box_mesh(10, 10, 10, 6, 6, 6);
+  for (int c = 0; c < m.num_cells(); ++c) {
+    Eigen::Vector3d x = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 4; ++k) x += 0.25 * m.points.col(m.cells(k, c));
+    m.labels[c] = x.x() < 5 ? 1 : (x.z() > 8 && x.y() > 8 ? 3 : 2);
+  }
+  torso::TetrahedraliseOptions o;
+  o.preserve_surfaces = true;
+  const TetMesh r = torso::retetrahedralise(m, {{1, 0.8}, {2, 3.0}}, o);
+  const auto before = volume_per_label(m), after = volume_per_label(r);
+  ASSERT_EQ(after.size(), 3u);
+  for (const auto& [label, v] : before) EXPECT_NEAR(after.at(label), v, 1e-9 * v) << label;
+  EXPECT_TRUE(mesh_quality(r).inverted_cells.empty());
+  int small = 0, large = 0;
+  for (int c = 0; c < r.num_cells(); ++c) (r.labels[c] == 1 ? small : large)++;
+  EXPECT_GT(small, large); // the finer size bound of label 1 makes more, smaller cells
+  // Same boundary and interfaces: the area of each label pair is unchanged.
+  auto areas = [](const TetMesh& mesh) {
+    const LabelledFaces f = extract_labelled_faces(mesh);
+    std::map<std::pair<int, int>, std::vector<int>> by_pair;
+    for (int k = 0; k < f.size(); ++k)
+      by_pair[{f.owner_label[k], f.neighbour_label[k]}].push_back(k);
+    std::map<std::pair<int, int>, double> a;
+    for (const auto& [pair, which] : by_pair) a[pair] = surface_area(make_surface(mesh, f, which));
+    return a;
+  };
+  const auto a0 = areas(m), a1 = areas(r);
+  ASSERT_EQ(a0.size(), a1.size());
+  for (const auto& [pair, area] : a0) EXPECT_NEAR(a1.at(pair), area, 1e-9 * area);
+}

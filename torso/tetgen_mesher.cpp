@@ -3,6 +3,8 @@
 #include "core/error.hpp"
 #include "core/mesh_measures.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -68,8 +70,9 @@ TetMesh tetrahedralise(const std::vector<SurfaceMesh>& surfaces,
                   " intersecting triangles); they must be closed and disjoint or nested");
   }
   std::ostringstream sw;
-  sw << "pzAQq" << o.radius_edge_ratio << (volume_bounds ? "a" : "")
-     << (o.preserve_surfaces ? "Y" : "");
+  sw << "pzAQq" << o.radius_edge_ratio;
+  if (o.min_dihedral_deg > 0) sw << '/' << o.min_dihedral_deg;
+  sw << (volume_bounds ? "a" : "") << (o.preserve_surfaces ? "Y" : "");
   std::string switches = sw.str();
   try {
     tetrahedralize(switches.data(), &in, &out);
@@ -93,6 +96,43 @@ TetMesh tetrahedralise(const std::vector<SurfaceMesh>& surfaces,
     if (cell_volume(m, c) < 0) std::swap(m.cells(2, c), m.cells(3, c));
   m.validate("TetGen output");
   return m;
+}
+
+TetMesh retetrahedralise(const TetMesh& mesh, const std::map<int, double>& size_mm,
+                         const TetrahedraliseOptions& options) {
+  if (mesh.order() != 1) throw Error("retetrahedralise: a linear mesh is needed");
+  const LabelledFaces faces = extract_labelled_faces(mesh);
+  std::vector<int> all(faces.size());
+  for (int f = 0; f < faces.size(); ++f) all[f] = f;
+  const SurfaceMesh surface = make_surface(mesh, faces, all);
+  // Connected parts of each label (cells joined through faces), one seed each: a cell centroid.
+  std::vector<int> parent(mesh.num_cells());
+  for (int c = 0; c < mesh.num_cells(); ++c) parent[c] = c;
+  auto root = [&](int c) {
+    while (parent[c] != c) c = parent[c] = parent[parent[c]];
+    return c;
+  };
+  std::map<std::array<int, 3>, int> face_owner;
+  static constexpr int kFace[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+  for (int c = 0; c < mesh.num_cells(); ++c)
+    for (const auto& fv : kFace) {
+      std::array<int, 3> key{mesh.cells(fv[0], c), mesh.cells(fv[1], c), mesh.cells(fv[2], c)};
+      std::sort(key.begin(), key.end());
+      auto [it, inserted] = face_owner.try_emplace(key, c);
+      if (!inserted && mesh.labels[it->second] == mesh.labels[c])
+        parent[root(c)] = root(it->second);
+    }
+  std::vector<RegionSeed> seeds;
+  std::map<int, int> seeded;
+  for (int c = 0; c < mesh.num_cells(); ++c) {
+    if (!seeded.try_emplace(root(c), c).second) continue;
+    Eigen::Vector3d x = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 4; ++k) x += 0.25 * mesh.points.col(mesh.cells(k, c));
+    auto h = size_mm.find(mesh.labels[c]);
+    const double volume = h == size_mm.end() ? 0 : std::pow(h->second, 3) / (6 * std::sqrt(2.0));
+    seeds.push_back({x, mesh.labels[c], volume});
+  }
+  return tetrahedralise({surface}, seeds, options);
 }
 
 SurfaceMesh icosphere(double radius, int subdivisions, const Eigen::Vector3d& centre) {

@@ -3,6 +3,7 @@
 #include "core/tet_mesh.hpp"
 
 #include <Eigen/Core>
+#include <map>
 #include <vector>
 
 namespace beatfield::torso {
@@ -16,6 +17,7 @@ struct RegionSeed {
 
 struct TetrahedraliseOptions {
   double radius_edge_ratio = 1.5; // TetGen quality bound (q)
+  double min_dihedral_deg = 0;    // TetGen's dihedral target of its mesh optimisation (q.../D)
   bool preserve_surfaces = false; // no Steiner points on the input triangles (TetGen Y)
 };
 
@@ -25,6 +27,14 @@ struct TetrahedraliseOptions {
 TetMesh tetrahedralise(const std::vector<SurfaceMesh>& surfaces,
                        const std::vector<RegionSeed>& regions,
                        const TetrahedraliseOptions& options = {});
+
+// A new tetrahedralisation of a labelled P1 mesh with the same boundary and interfaces between
+// labels (triangle for triangle with options.preserve_surfaces, else refined where TetGen needs
+// it), one region seed per connected part of each label, cells of label L no larger than a
+// regular tet of edge size_mm[L]. Used to lift the
+// dihedral angles of a Delaunay-refinement mesh and, with a subset of labels, to remesh a layer.
+TetMesh retetrahedralise(const TetMesh& mesh, const std::map<int, double>& size_mm,
+                         const TetrahedraliseOptions& options);
 
 // Sphere triangulated by subdividing an icosahedron `subdivisions` times (20 * 4^s triangles),
 // vertices projected onto the sphere, outward oriented.

@@ -1,0 +1,98 @@
+#include "studies/torso_forward.hpp"
+
+#include "core/error.hpp"
+#include "data/model_labels.hpp"
+#include "ecg/leads.hpp"
+#include "studies/model_cache.hpp"
+
+#include <chrono>
+
+namespace beatfield {
+namespace {
+
+// Orthonormal fibre frame of a conductor cell from the mean of its vertices' fibre and sheet.
+Eigen::Matrix3d cell_frame(const TetMesh& m, int c) {
+  Eigen::Vector3d f = Eigen::Vector3d::Zero(), s = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 4; ++k) {
+    f += m.point_data.at("fibre").col(m.cells(k, c));
+    s += m.point_data.at("sheet").col(m.cells(k, c));
+  }
+  if (f.norm() < 1e-12)
+    throw Error("forward: myocardium cell " + std::to_string(c) + " has no fibre");
+  f.normalize();
+  s -= s.dot(f) * f;
+  if (s.norm() < 1e-12) s = f.unitOrthogonal();
+  s.normalize();
+  Eigen::Matrix3d q;
+  q << f, s, f.cross(s);
+  return q;
+}
+
+Eigen::Matrix3d tensor(const Eigen::Matrix3d& frame, double along, double across) {
+  return frame * Eigen::Vector3d(along, across, across).asDiagonal() * frame.transpose();
+}
+
+} // namespace
+
+BidomainConductivity bidomain_from_monodomain(double m_along, double m_across) {
+  const double ratio_along = 0.17 / 0.62, ratio_across = 0.019 / 0.24; // sigma_i / sigma_e
+  BidomainConductivity b;
+  b.intra_along = m_along * (1 + ratio_along);
+  b.intra_across = m_across * (1 + ratio_across);
+  b.extra_along = b.intra_along / ratio_along;
+  b.extra_across = b.intra_across / ratio_across;
+  return b;
+}
+
+TorsoForward::TorsoForward(const data::HeartModel& model, const Config& config,
+                           const BidomainConductivity& sigma)
+    : model_(model) {
+  const auto start = std::chrono::steady_clock::now();
+  const TetMesh& m = model.conductor;
+  const std::map<int, double> passive = label_conductivities(config, 0);
+  std::vector<Eigen::Matrix3d> bulk(m.num_cells()), intra(m.num_cells());
+  for (int c = 0; c < m.num_cells(); ++c) {
+    const int label = m.labels[c];
+    if (data::is_myocardium(label)) {
+      const Eigen::Matrix3d q = cell_frame(m, c);
+      intra[c] = tensor(q, sigma.intra_along, sigma.intra_across);
+      bulk[c] = intra[c] + tensor(q, sigma.extra_along, sigma.extra_across);
+    } else {
+      auto it = passive.find(label);
+      if (it == passive.end())
+        throw Error("forward: no conductivity for conductor label " + std::to_string(label));
+      intra[c].setZero();
+      bulk[c] = it->second * Eigen::Matrix3d::Identity();
+    }
+  }
+  solver_ = std::make_unique<ecg::ForwardSolver>(m, [&bulk](int c) { return bulk[c]; });
+  source_ = std::make_unique<ecg::VmSource>(m, [&intra](int c) { return intra[c]; });
+  const LabelledFaces faces = extract_labelled_faces(m);
+  std::vector<int> outer;
+  for (int f = 0; f < faces.size(); ++f)
+    if (faces.neighbour_label[f] == -1) outer.push_back(f);
+  surface_ = make_surface(m, faces, outer, &surface_nodes_);
+  for (const std::string& name : ecg::kLeadElectrodes) {
+    auto e = std::find_if(model.electrodes.begin(), model.electrodes.end(),
+                          [&](const data::NamedPoint& p) { return p.name == name; });
+    if (e == model.electrodes.end()) throw Error("forward: the model has no electrode " + name);
+    electrode_nodes_.push_back(surface_nodes_[nearest_point(surface_.points, e->position_mm)]);
+  }
+  setup_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+TorsoForward::Frame TorsoForward::solve(const Eigen::VectorXd& vm_ep) const {
+  Eigen::VectorXd vm = Eigen::VectorXd::Zero(model_.conductor.num_points());
+  for (size_t i = 0; i < model_.ep_to_conductor.size(); ++i)
+    vm[model_.ep_to_conductor[i]] = vm_ep[static_cast<Eigen::Index>(i)];
+  const Eigen::VectorXd phi = solver_->currents_mV(source_->currents_A(vm));
+  Frame f;
+  for (int k = 0; k < 9; ++k) f.electrodes_mV[k] = phi[electrode_nodes_[k]];
+  const double wct = ecg::wilson_central_terminal(f.electrodes_mV);
+  f.bspm_mV.resize(static_cast<Eigen::Index>(surface_nodes_.size()));
+  for (size_t i = 0; i < surface_nodes_.size(); ++i)
+    f.bspm_mV[static_cast<Eigen::Index>(i)] = phi[surface_nodes_[i]] - wct;
+  return f;
+}
+
+} // namespace beatfield

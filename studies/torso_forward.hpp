@@ -1,0 +1,49 @@
+#pragma once
+#include "core/config.hpp"
+#include "core/surface.hpp"
+#include "data/heart_model.hpp"
+#include "ecg/forward_solver.hpp"
+
+#include <Eigen/Core>
+#include <memory>
+
+namespace beatfield {
+
+// Myocardial intra- and extracellular conductivities (S/m) along and across the fibres. The
+// monodomain values (harmonic means) come from the CV calibration; the ratio sigma_e / sigma_i
+// per direction is that of the Niederer et al. 2011 benchmark (0.62 / 0.17 along, 0.24 / 0.019
+// across), which fixes sigma_i = sigma_m (1 + sigma_i / sigma_e) and sigma_e.
+struct BidomainConductivity {
+  double intra_along, intra_across, extra_along, extra_across;
+};
+BidomainConductivity bidomain_from_monodomain(double sigma_m_along, double sigma_m_across);
+
+// The extracellular forward problem on a model's fixed conductor: anisotropic sigma_i + sigma_e
+// in the myocardium (along the model's fibres), [conductivity] values elsewhere; one
+// factorization, then per frame a source assembly from Vm and one solve. Gives the nine lead
+// electrodes (nearest body-surface nodes of the model's electrodes) and the BSPM on every
+// body-surface node referenced to Wilson's central terminal.
+class TorsoForward {
+public:
+  TorsoForward(const data::HeartModel& model, const Config& config,
+               const BidomainConductivity& myocardium);
+  struct Frame {
+    Eigen::Matrix<double, 9, 1> electrodes_mV; // RA, LA, LL, V1-V6
+    Eigen::VectorXd bspm_mV;                   // body-surface nodes, referenced to the WCT
+  };
+  // Vm (mV) on the EP mesh's nodes.
+  Frame solve(const Eigen::VectorXd& vm_ep_mV) const;
+  const SurfaceMesh& body_surface() const { return surface_; }
+  double setup_seconds() const { return setup_s_; }
+
+private:
+  const data::HeartModel& model_;
+  std::unique_ptr<ecg::ForwardSolver> solver_;
+  std::unique_ptr<ecg::VmSource> source_;
+  SurfaceMesh surface_;
+  std::vector<int> surface_nodes_; // conductor node of each body-surface point
+  std::vector<int> electrode_nodes_;
+  double setup_s_ = 0;
+};
+
+} // namespace beatfield
