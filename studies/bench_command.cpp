@@ -6,8 +6,11 @@
 #include "ep/monodomain.hpp"
 #include "studies/command_options.hpp"
 #include "studies/commands.hpp"
+#include "studies/model_cache.hpp"
 #include "studies/niederer_benchmark.hpp"
 #include "studies/study_schema.hpp"
+#include "studies/torso_forward.hpp"
+#include "studies/whole_heart_ep.hpp"
 #include "torso/tetgen_mesher.hpp"
 
 #include <chrono>
@@ -118,6 +121,49 @@ void bench_forward(double max_volume, RunFolder& run) {
       {{tag + "setup_s", t_setup}, {tag + "solve_s", t_solve}, {tag + "mesh_s", t_mesh}});
 }
 
+// Whole-heart monodomain cost on a built-in model preset (protocol of `beat`, from t = 0).
+void bench_heart_ep(const Config& cfg, double end_ms, RunFolder& run, bool quiet) {
+  const data::HeartModel model = cached_model(cfg, quiet);
+  WholeHeartEp heart(model, cfg);
+  ep::MonodomainSolver& solver = heart.solver();
+  const auto t0 = std::chrono::steady_clock::now();
+  solver.advance_to(end_ms);
+  const double wall = seconds_since(t0), steps = end_ms / cfg.get_double("ep.dt_ms");
+  const int n = model.ep.num_points();
+  std::printf("  heart %s: %d EP nodes, dt = %g ms, %g ms simulated: %.1f s wall; per step %.2f ms "
+              "ionic (%.3g node-steps/s), %.2f ms diffusion (%.1f CG iterations)\n",
+              cfg.get_string("model.preset").c_str(), n, cfg.get_double("ep.dt_ms"), end_ms, wall,
+              1e3 * solver.ionic_seconds() / steps, n * steps / solver.ionic_seconds(),
+              1e3 * solver.diffusion_seconds() / steps, solver.mean_solver_iterations());
+  const std::string tag = "heart_" + cfg.get_string("model.preset") + "_";
+  run.set_metrics({{tag + "ep_nodes", n},
+                   {tag + "wall_s", wall},
+                   {tag + "ionic_ms_per_step", 1e3 * solver.ionic_seconds() / steps},
+                   {tag + "diffusion_ms_per_step", 1e3 * solver.diffusion_seconds() / steps},
+                   {tag + "ionic_node_steps_per_s", n * steps / solver.ionic_seconds()}});
+}
+
+// Forward problem on the built-in torso: assembly + factorization once, then per-frame cost.
+void bench_heart_forward(const Config& cfg, RunFolder& run, bool quiet) {
+  const data::HeartModel model = cached_model(cfg, quiet);
+  const TorsoForward forward(model, cfg, bidomain_from_monodomain(0.5, 0.3));
+  Eigen::VectorXd vm(model.ep.num_points());
+  for (int i = 0; i < vm.size(); ++i)
+    vm[i] = model.ep.points(2, i) > model.apex_mm.z() + 40 ? 20 : -85;
+  const int frames = 20;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < frames; ++k) forward.solve(vm);
+  const double per_frame = seconds_since(t0) / frames;
+  std::printf("  torso %s: %d conductor nodes / %d tets: assembly + CHOLMOD %.2f s, %.1f ms per "
+              "frame (source assembly, solve, leads, BSPM)\n",
+              cfg.get_string("model.preset").c_str(), model.conductor.num_points(),
+              model.conductor.num_cells(), forward.setup_seconds(), 1e3 * per_frame);
+  const std::string tag = "torso_" + cfg.get_string("model.preset") + "_";
+  run.set_metrics({{tag + "conductor_nodes", model.conductor.num_points()},
+                   {tag + "setup_s", forward.setup_seconds()},
+                   {tag + "ms_per_frame", 1e3 * per_frame}});
+}
+
 } // namespace
 
 void register_bench_command(CLI::App& app) {
@@ -141,13 +187,19 @@ void register_bench_command(CLI::App& app) {
 
   auto ep_opts = std::make_shared<CommandOptions>();
   auto niederer = std::make_shared<bool>(false);
+  auto heart = std::make_shared<std::vector<std::string>>();
+  auto heart_end = std::make_shared<double>(20);
   CLI::App* ep =
       bench->add_subcommand("ep", "ionic-model throughput and monodomain cost (prints figures)");
   ep->add_flag(
       "--niederer", *niederer,
       "time the Niederer slab at h = 0.25 mm, TT2006 epi, dt = 0.01 ms, 100 ms, Crank-Nicolson");
+  ep->add_option("--heart", *heart, "also time whole-heart EP on these model presets")
+      ->check(CLI::IsMember({"coarse", "default", "fine"}));
+  ep->add_option("--heart-end", *heart_end, "simulated ms of the whole-heart runs")
+      ->capture_default_str();
   ep_opts->add_to(*ep);
-  ep->callback([ep_opts, niederer] {
+  ep->callback([ep_opts, niederer, heart, heart_end] {
     const Config cfg = ep_opts->resolve();
     RunFolder run("bench-ep", ep_opts->out, command_line());
     run.set_config(cfg);
@@ -162,17 +214,30 @@ void register_bench_command(CLI::App& app) {
                 "%.2f ms diffusion (%.1f CG iterations); P8 %.2f ms\n",
                 dx, r.nodes, dt, end, r.wall_seconds, 1e3 * r.ionic_seconds / steps,
                 1e3 * r.diffusion_seconds / steps, r.mean_solver_iterations, r.activation_ms[7]);
+    for (const auto& preset : *heart) {
+      CommandOptions o = *ep_opts;
+      o.sets.push_back("model.preset=" + preset);
+      bench_heart_ep(o.resolve(), *heart_end, run, ep_opts->quiet);
+    }
     run.finish("completed");
   });
 
   auto fwd_opts = std::make_shared<CommandOptions>();
   CLI::App* fwd = bench->add_subcommand(
       "forward", "forward-solver setup and per-solve time on sphere conductors");
-  fwd_opts->add_to(*fwd, false);
-  fwd->callback([fwd_opts] {
+  auto fwd_heart = std::make_shared<std::vector<std::string>>();
+  fwd->add_option("--heart", *fwd_heart, "also time the built-in torso at these model presets")
+      ->check(CLI::IsMember({"coarse", "default", "fine"}));
+  fwd_opts->add_to(*fwd);
+  fwd->callback([fwd_opts, fwd_heart] {
     RunFolder run("bench-forward", fwd_opts->out, command_line());
     std::printf("beatfield bench forward: %d OpenMP threads\n", omp_get_max_threads());
     for (double v : {200.0, 25.0}) bench_forward(v, run);
+    for (const auto& preset : *fwd_heart) {
+      CommandOptions o = *fwd_opts;
+      o.sets.push_back("model.preset=" + preset);
+      bench_heart_forward(o.resolve(), run, fwd_opts->quiet);
+    }
     run.finish("completed");
   });
 }

@@ -5,63 +5,69 @@
 #include "core/io/xdmf.hpp"
 #include "core/progress.hpp"
 #include "data/model_labels.hpp"
+#include "ecg/bspm_plot.hpp"
 #include "ecg/ecg_csv.hpp"
 #include "ecg/ecg_plot.hpp"
 #include "ecg/leads.hpp"
 #include "ecg/wfdb.hpp"
-#include "ep/tissue_conductivity.hpp"
-#include "studies/cv_cache.hpp"
-#include "studies/ep_settings.hpp"
 #include "studies/model_cache.hpp"
 #include "studies/torso_forward.hpp"
+#include "studies/whole_heart_ep.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 
 namespace beatfield {
 namespace {
 
-double mean_edge_mm(const TetMesh& m) {
-  double sum = 0;
-  for (int c = 0; c < m.num_cells(); ++c)
-    for (const auto& e : kTetEdges)
-      sum += (m.points.col(m.cells(e[0], c)) - m.points.col(m.cells(e[1], c))).norm();
-  return sum / (6.0 * m.num_cells());
-}
-
-// Ventricular endocardial node of `chamber` at mid height (30-70% of the chamber's extent along
-// the long axis from the apex) that lies farthest along `direction`: the root sites of the
-// Purkinje-like activation.
-int endocardial_site(const data::HeartModel& model, int chamber, const Eigen::Vector3d& direction) {
-  const TetMesh& ep = model.ep;
-  const auto& t = ep.point_data.at("transmural");
-  const auto& ch = ep.point_data.at("chamber");
-  auto height = [&](int i) { return (ep.points.col(i) - model.apex_mm).dot(model.long_axis); };
-  double lo = 1e300, hi = -1e300;
-  for (int i = 0; i < ep.num_points(); ++i)
-    if (static_cast<int>(ch(0, i)) == chamber)
-      lo = std::min(lo, height(i)), hi = std::max(hi, height(i));
-  const double a = lo + 0.3 * (hi - lo), b = lo + 0.7 * (hi - lo);
-  int best = -1;
-  double best_dot = -1e300;
-  for (int i = 0; i < ep.num_points(); ++i) {
-    if (static_cast<int>(ch(0, i)) != chamber || t(0, i) > 0.05 || height(i) < a || height(i) > b)
-      continue;
-    const double d = ep.points.col(i).dot(direction);
-    if (d > best_dot) best_dot = d, best = i;
+// BSPM maps at chosen instants (beat.bspm_map_times_ms, or the peaks of the surface RMS in the
+// QRS and after it) and a movie of the whole run.
+void write_bspm_figures(const Config& cfg, const SurfaceMesh& body, const Eigen::MatrixXd& frames,
+                        double every_ms, const data::HeartModel& model, RunFolder& run) {
+  std::vector<ecg::MapMarker> markers;
+  for (const auto& e : model.electrodes) markers.push_back({e.name, e.position_mm});
+  const Eigen::RowVectorXd rms = (frames.array().square().colwise().mean()).sqrt();
+  std::vector<int> instants;
+  const std::string times = cfg.get_string("beat.bspm_map_times_ms");
+  if (times == "auto") {
+    const int qrs_end =
+        std::min<int>(static_cast<int>((cfg.get_double("beat.av_delay_ms") + 150) / every_ms),
+                      static_cast<int>(frames.cols()));
+    Eigen::Index peak;
+    if (qrs_end > 0) rms.head(qrs_end).maxCoeff(&peak), instants.push_back(static_cast<int>(peak));
+    if (qrs_end < frames.cols())
+      rms.tail(frames.cols() - qrs_end).maxCoeff(&peak),
+          instants.push_back(qrs_end + static_cast<int>(peak));
+  } else {
+    std::stringstream in(times);
+    for (std::string item; std::getline(in, item, ',');) {
+      const double t = std::stod(item);
+      const int k = static_cast<int>(std::lround(t / every_ms));
+      if (k < 0 || k >= frames.cols())
+        throw Error("beat.bspm_map_times_ms: " + item + " ms is outside the run");
+      instants.push_back(k);
+    }
   }
-  if (best < 0)
-    throw Error("beat: no mid-ventricular endocardium in chamber " + std::to_string(chamber));
-  return best;
-}
-
-Eigen::Vector3d centroid_of_chamber(const TetMesh& ep, int chamber) {
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  int n = 0;
-  for (int i = 0; i < ep.num_points(); ++i)
-    if (static_cast<int>(ep.point_data.at("chamber")(0, i)) == chamber) c += ep.points.col(i), ++n;
-  return c / std::max(n, 1);
+  for (int k : instants) {
+    const double range = frames.col(k).cwiseAbs().maxCoeff();
+    char name[64], title[128];
+    std::snprintf(name, sizeof name, "bspm_%gms.png", k * every_ms);
+    std::snprintf(title, sizeof title, "BSPM at %g ms (WCT reference), isolines every %.2g mV",
+                  k * every_ms, range / 10);
+    ecg::write_bspm_png(run.file(name),
+                        ecg::draw_bspm(body, frames.col(k), range, range / 10, markers, title));
+  }
+  const int step =
+      std::max(1, static_cast<int>(std::lround(cfg.get_double("beat.movie_every_ms") / every_ms)));
+  const double range = frames.cwiseAbs().maxCoeff();
+  ecg::BspmMovie movie(run.file("bspm.avi"), 10);
+  for (int k = 0; k < frames.cols(); k += step) {
+    char title[96];
+    std::snprintf(title, sizeof title, "BSPM %g ms", k * every_ms);
+    movie.add(ecg::draw_bspm(body, frames.col(k), range, range / 10, markers, title));
+  }
 }
 
 } // namespace
@@ -82,62 +88,15 @@ void run_heart_beat(const Config& cfg, RunFolder& run, bool quiet) {
                          {"ep_nodes", model.ep.num_points()},
                          {"conductor_nodes", model.conductor.num_points()}});
   const TetMesh& ep = model.ep;
-  const double dx = mean_edge_mm(ep);
-  bool cached = false;
-  ep::CvCalibration cv;
-  {
-    RunFolder::Stage stage(run, "cv_calibration");
-    cv = calibrated_conductivities(cfg, dx, &cached);
-  }
-  say("EP mesh " + std::to_string(ep.num_points()) + " nodes, mean edge " + std::to_string(dx) +
-      " mm; monodomain sigma " + std::to_string(cv.sigma_along_S_per_m) + " / " +
-      std::to_string(cv.sigma_across_S_per_m) + " S/m" + (cached ? " (cached)" : ""));
-
-  // Cell models: ventricular endo layer and epi; the atria use the epi cell until an atrial
-  // model exists.
-  const std::string id = cfg.get_string("ep.model");
-  const bool tt = id.rfind("tt2006", 0) == 0;
-  auto epi_model = ep::make_ionic_model(tt ? "tt2006-epi" : id);
-  auto endo_model = ep::make_ionic_model(tt ? "tt2006-endo" : id);
-  ep::IonicRegion endo{endo_model.get(), {}, {}}, epi{epi_model.get(), {}, {}};
-  for (int i = 0; i < ep.num_points(); ++i)
-    (ep.point_data.at("endo_layer")(0, i) > 0.5 ? endo : epi).nodes.push_back(i);
-  std::vector<ep::IonicRegion> regions;
-  for (auto* r : {&endo, &epi})
-    if (!r->nodes.empty()) regions.push_back(*r);
-  const CellTensor sigma_m = ep::fibre_conductivity(
-      ep, {}, {cv.sigma_along_S_per_m, cv.sigma_across_S_per_m, cv.sigma_across_S_per_m});
-  ep::MonodomainSolver solver(ep, sigma_m, regions, monodomain_settings(cfg));
-
-  // Protocol: sinus node at the superior RA (the caval junction) at t = 0; after the AV delay,
-  // timed endocardial root sites after Durrer et al. 1970: LV septum first, LV anterior and
-  // posterior paraseptal walls 5 ms later, RV free wall 10 ms later.
   const double av = cfg.get_double("beat.av_delay_ms");
-  const double radius = std::max(4.0, 1.5 * dx),
-               strength = cfg.get_double("beat.stimulus_uA_per_cm3");
-  auto sphere = [&](const Eigen::Vector3d& c, double t0) {
-    ep::Stimulus s;
-    s.region = ep::Stimulus::Region::Sphere;
-    s.centre_mm = c, s.radius_mm = radius, s.start_ms = t0, s.duration_ms = 2,
-    s.strength_uA_per_cm3 = strength;
-    if (s.select(ep).empty()) throw Error("beat: a stimulus site holds no EP node");
-    solver.add_stimulus(s);
-  };
-  int sinus = -1;
-  for (int i = 0; i < ep.num_points(); ++i)
-    if (static_cast<int>(ep.point_data.at("chamber")(0, i)) == data::kRaMyocardium &&
-        (sinus < 0 || ep.points(2, i) > ep.points(2, sinus)))
-      sinus = i;
-  if (sinus >= 0) sphere(ep.points.col(sinus), 0);
-  const Eigen::Vector3d axis = model.long_axis;
-  Eigen::Vector3d septal =
-      centroid_of_chamber(ep, data::kRvMyocardium) - centroid_of_chamber(ep, data::kLvMyocardium);
-  septal = (septal - septal.dot(axis) * axis).normalized();
-  const Eigen::Vector3d anterior = axis.cross(septal);
-  sphere(ep.points.col(endocardial_site(model, data::kLvMyocardium, septal)), av);
-  sphere(ep.points.col(endocardial_site(model, data::kLvMyocardium, anterior)), av + 5);
-  sphere(ep.points.col(endocardial_site(model, data::kLvMyocardium, -anterior)), av + 5);
-  sphere(ep.points.col(endocardial_site(model, data::kRvMyocardium, septal)), av + 10);
+  WholeHeartEp heart(model, cfg);
+  ep::MonodomainSolver& solver = heart.solver();
+  const ep::CvCalibration& cv = heart.calibration();
+  run.add_stage_time("cv_calibration", heart.calibration_seconds());
+  say("EP mesh " + std::to_string(ep.num_points()) + " nodes, mean edge " +
+      std::to_string(heart.mean_edge_mm()) + " mm; monodomain sigma " +
+      std::to_string(cv.sigma_along_S_per_m) + " / " + std::to_string(cv.sigma_across_S_per_m) +
+      " S/m" + (heart.calibration_cached() ? " (cached)" : ""));
 
   const TorsoForward forward(
       model, cfg, bidomain_from_monodomain(cv.sigma_along_S_per_m, cv.sigma_across_S_per_m));
@@ -155,6 +114,7 @@ void run_heart_beat(const Config& cfg, RunFolder& run, bool quiet) {
   leads.leads.assign(ecg::kTwelveLeads.begin(), ecg::kTwelveLeads.end());
   leads.mV = Eigen::MatrixXd::Zero(frames, 12);
   leads.source = "beatfield beat (static geometry)";
+  Eigen::MatrixXd bspm_frames(forward.body_surface().num_points(), frames);
   double ep_s = 0, fwd_s = 0;
   Progress progress("beat", frames, quiet);
   for (int k = 0; k < frames; ++k) {
@@ -167,6 +127,7 @@ void run_heart_beat(const Config& cfg, RunFolder& run, bool quiet) {
     ep_s += std::chrono::duration<double>(t1 - t0).count();
     leads.mV.row(k) = ecg::twelve_leads(f.electrodes_mV).transpose();
     bspm.write_frame(t, {{"phi_mV", f.bspm_mV.transpose()}});
+    bspm_frames.col(k) = f.bspm_mV;
     if (std::fmod(t + 1e-9, vm_every) < 1e-6)
       vm_series.write_frame(t, {{"vm_mV", solver.potential_mV().transpose()}});
     if (k % 50 == 0 || k + 1 == frames) { // keep what is computed if the run stops
@@ -181,6 +142,10 @@ void run_heart_beat(const Config& cfg, RunFolder& run, bool quiet) {
   run.add_stage_time("forward_solves", fwd_s);
   ecg::write_ecg_csv(run.file("leads.csv"), leads);
   ecg::write_wfdb(run.file("leads"), leads);
+  {
+    RunFolder::Stage stage(run, "bspm_figures");
+    write_bspm_figures(cfg, forward.body_surface(), bspm_frames, every, model, run);
+  }
   ecg::plot_twelve_leads(run.file("ecg.png"), {{&leads, "static end-diastatic geometry", 0}},
                          "beatfield beat: 12-lead ECG (" + model.name + ", fixed geometry)");
   TetMesh maps = ep;
@@ -188,15 +153,28 @@ void run_heart_beat(const Config& cfg, RunFolder& run, bool quiet) {
   maps.point_data["apd90_ms"] = solver.apd90_ms().transpose();
   io::write_vtu(run.file("maps.vtu"), maps);
 
+  // Activation of the first beat: fractions, first and last times per chamber group.
   const Eigen::VectorXd& act = solver.activation_ms();
-  double last = 0;
-  int activated = 0, ventricular = 0;
+  struct Group {
+    int nodes = 0, activated = 0;
+    double first = 1e300, last = 0;
+  } atria, ventricles;
   for (int i = 0; i < ep.num_points(); ++i) {
-    if (!data::is_ventricular(static_cast<int>(ep.point_data.at("chamber")(0, i)))) continue;
-    ++ventricular;
-    if (std::isfinite(act[i])) ++activated, last = std::max(last, act[i]);
+    Group& g = data::is_ventricular(static_cast<int>(ep.point_data.at("chamber")(0, i)))
+                   ? ventricles
+                   : atria;
+    ++g.nodes;
+    if (!std::isfinite(act[i])) continue;
+    ++g.activated, g.first = std::min(g.first, act[i]), g.last = std::max(g.last, act[i]);
   }
-  run.set_metrics({{"ventricular_activated_fraction", static_cast<double>(activated) / ventricular},
+  const double last = ventricles.last;
+  run.set_metrics({{"atrial_activated_fraction",
+                    static_cast<double>(atria.activated) / std::max(atria.nodes, 1)},
+                   {"atrial_activation_first_ms", atria.first},
+                   {"atrial_activation_end_ms", atria.last},
+                   {"ventricular_activation_first_ms", ventricles.first}});
+  run.set_metrics({{"ventricular_activated_fraction",
+                    static_cast<double>(ventricles.activated) / ventricles.nodes},
                    {"ventricular_activation_end_ms", last},
                    {"ventricular_activation_duration_ms", last - av},
                    {"ep_seconds", ep_s},

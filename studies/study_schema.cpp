@@ -60,6 +60,15 @@ const Schema& study_schema() {
     s.add(number_setting("beat.output_every_ms", 1.0, "ms", 0.01, 1000,
                          "interval of ECG samples and BSPM frames"));
     s.add(number_setting("beat.vm_every_ms", 5.0, "ms", 0.01, 1e5, "interval of Vm snapshots"));
+    s.add({"beat.bspm_map_times_ms", std::string("auto"), "ms",
+           "instants of the BSPM maps, comma-separated, or auto (peaks of the surface RMS in the "
+           "QRS and after it)"});
+    s.add(number_setting("beat.movie_every_ms", 5.0, "ms", 0.01, 1e5,
+                         "interval of BSPM movie frames"));
+    s.add(number_setting("beat.cycle_length_ms", 850.0, "ms", 100, 1e4,
+                         "cycle length of the sinus rhythm"));
+    s.add(integer_setting("beat.beats", 1, 1, 1000,
+                          "number of sinus beats (stimuli repeat every cycle)"));
     s.add(number_setting("beat.av_delay_ms", 120.0, "ms", 0, 1000,
                          "sinus-node stimulus to the first ventricular root site"));
     s.add(number_setting("beat.stimulus_uA_per_cm3", 100000.0, "uA/cm^3", 0, 1e8,

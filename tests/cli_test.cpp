@@ -258,13 +258,25 @@ TEST(Cli, BeatOnTheCoarseModelGivesAPhysiologicalQrs) {
                 dir / "log.txt"),
             0)
       << beatfield::test::read_text(dir / "log.txt");
-  for (const char* f :
-       {"leads.csv", "leads.hea", "leads.dat", "ecg.png", "bspm.xdmf", "vm.xdmf", "maps.vtu"})
+  for (const char* f : {"leads.csv", "leads.hea", "leads.dat", "ecg.png", "bspm.xdmf", "bspm.avi",
+                        "vm.xdmf", "maps.vtu"})
     EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  EXPECT_GT(std::filesystem::file_size(out / "bspm.avi"), 10000u); // 45 Motion-JPEG frames
+  int maps = 0; // the QRS peak (this run stops before the T wave)
+  for (const auto& e : std::filesystem::directory_iterator(out))
+    maps += e.path().filename().string().rfind("bspm_", 0) == 0 && e.path().extension() == ".png";
+  EXPECT_EQ(maps, 1);
   const auto m = json_of(out / "metrics.json");
   // Every ventricular node activates; total ventricular activation of a healthy heart takes
   // 60-110 ms (Durrer et al. 1970), which bounds the QRS.
   EXPECT_EQ(m["ventricular_activated_fraction"].get<double>(), 1.0);
+  EXPECT_EQ(m["atrial_activated_fraction"].get<double>(), 1.0);
+  // Atria first (sinus node at t = 0), ventricles after the 120 ms AV delay: their first node
+  // fires within the 2 ms stimulus.
+  EXPECT_LT(m["atrial_activation_first_ms"].get<double>(), 2.0);
+  EXPECT_LT(m["atrial_activation_end_ms"].get<double>(), 120.0);
+  EXPECT_GE(m["ventricular_activation_first_ms"].get<double>(), 120.0);
+  EXPECT_LT(m["ventricular_activation_first_ms"].get<double>(), 122.0);
   EXPECT_GT(m["ventricular_activation_duration_ms"].get<double>(), 60);
   EXPECT_LT(m["ventricular_activation_duration_ms"].get<double>(), 120);
   // Normal axis and R progression: QRS upright in II and V5, mainly negative in aVR and V1.

@@ -1,3 +1,5 @@
+#include "core/error.hpp"
+#include "ecg/bspm_plot.hpp"
 #include "ecg/forward_solver.hpp"
 #include "ecg/leads.hpp"
 #include "ecg/pseudo_ecg.hpp"
@@ -108,4 +110,22 @@ TEST(Leads, ReciprocityOfSourceAndMeasurementPairs) {
   const double forward = phi_ab(c) - phi_ab(d), backward = phi_cd(a) - phi_cd(b);
   EXPECT_NEAR(forward, backward, 1e-9 * std::abs(forward));
   EXPECT_GT(std::abs(forward), 0);
+}
+
+TEST(BspmMap, FrontAndBackViewsAreOrientedAnatomically) {
+  // Potential = x (the patient's left is positive): the front view shows the patient's left on
+  // the image's right (red there), the back view on the image's left.
+  const beatfield::SurfaceMesh s = beatfield::torso::icosphere(100, 3);
+  Eigen::VectorXd phi = s.points.row(0).transpose() / 100.0;
+  const cv::Mat img = beatfield::ecg::draw_bspm(s, phi, 1.0, 0.2, {}, "test");
+  const int w = (img.cols - 90) / 2, mid = 40 + 260;
+  auto redness = [&](int x) {
+    const cv::Vec3b c = img.at<cv::Vec3b>(mid, x);
+    return static_cast<int>(c[2]) - static_cast<int>(c[0]); // red minus blue
+  };
+  EXPECT_GT(redness(w / 2 + w / 4), 100);      // front, image right = patient's left: positive
+  EXPECT_LT(redness(w / 2 - w / 4), -100);     // front, image left: negative
+  EXPECT_LT(redness(w + w / 2 + w / 4), -100); // back, image right = patient's right: negative
+  EXPECT_GT(redness(w + w / 2 - w / 4), 100);
+  EXPECT_THROW(beatfield::ecg::draw_bspm(s, Eigen::VectorXd(3), 1, 0.1, {}, "x"), beatfield::Error);
 }

@@ -1,0 +1,113 @@
+#include "studies/whole_heart_ep.hpp"
+
+#include "core/error.hpp"
+#include "data/model_labels.hpp"
+#include "ep/tissue_conductivity.hpp"
+#include "studies/cv_cache.hpp"
+#include "studies/ep_settings.hpp"
+
+#include <chrono>
+
+namespace beatfield {
+namespace {
+
+double average_edge_mm(const TetMesh& m) {
+  double sum = 0;
+  for (int c = 0; c < m.num_cells(); ++c)
+    for (const auto& e : kTetEdges)
+      sum += (m.points.col(m.cells(e[0], c)) - m.points.col(m.cells(e[1], c))).norm();
+  return sum / (6.0 * m.num_cells());
+}
+
+// Ventricular endocardial node of `chamber` at mid height (30-70% of the chamber's extent along
+// the long axis from the apex) that lies farthest along `direction`: the root sites of the
+// Purkinje-like activation.
+int endocardial_site(const data::HeartModel& model, int chamber, const Eigen::Vector3d& direction) {
+  const TetMesh& ep = model.ep;
+  const auto& t = ep.point_data.at("transmural");
+  const auto& ch = ep.point_data.at("chamber");
+  auto height = [&](int i) { return (ep.points.col(i) - model.apex_mm).dot(model.long_axis); };
+  double lo = 1e300, hi = -1e300;
+  for (int i = 0; i < ep.num_points(); ++i)
+    if (static_cast<int>(ch(0, i)) == chamber)
+      lo = std::min(lo, height(i)), hi = std::max(hi, height(i));
+  const double a = lo + 0.3 * (hi - lo), b = lo + 0.7 * (hi - lo);
+  int best = -1;
+  double best_dot = -1e300;
+  for (int i = 0; i < ep.num_points(); ++i) {
+    if (static_cast<int>(ch(0, i)) != chamber || t(0, i) > 0.05 || height(i) < a || height(i) > b)
+      continue;
+    const double d = ep.points.col(i).dot(direction);
+    if (d > best_dot) best_dot = d, best = i;
+  }
+  if (best < 0)
+    throw Error("beat: no mid-ventricular endocardium in chamber " + std::to_string(chamber));
+  return best;
+}
+
+Eigen::Vector3d centroid_of_chamber(const TetMesh& ep, int chamber) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (int i = 0; i < ep.num_points(); ++i)
+    if (static_cast<int>(ep.point_data.at("chamber")(0, i)) == chamber) c += ep.points.col(i), ++n;
+  return c / std::max(n, 1);
+}
+
+} // namespace
+
+WholeHeartEp::WholeHeartEp(const data::HeartModel& model, const Config& cfg) {
+  const TetMesh& ep = model.ep;
+  dx_ = average_edge_mm(ep);
+  const auto start = std::chrono::steady_clock::now();
+  cv_ = calibrated_conductivities(cfg, dx_, &cached_);
+  calibration_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const ep::CvCalibration& cv = cv_;
+  const double dx = dx_;
+  // Cell models: ventricular endo layer and epi; the atria use the epi cell until an atrial
+  // model exists.
+  const std::string id = cfg.get_string("ep.model");
+  const bool tt = id.rfind("tt2006", 0) == 0;
+  epi_ = ep::make_ionic_model(tt ? "tt2006-epi" : id);
+  endo_ = ep::make_ionic_model(tt ? "tt2006-endo" : id);
+  ep::IonicRegion endo{endo_.get(), {}, {}}, epi{epi_.get(), {}, {}};
+  for (int i = 0; i < ep.num_points(); ++i)
+    (ep.point_data.at("endo_layer")(0, i) > 0.5 ? endo : epi).nodes.push_back(i);
+  std::vector<ep::IonicRegion> regions;
+  for (auto* r : {&endo, &epi})
+    if (!r->nodes.empty()) regions.push_back(*r);
+  const CellTensor sigma_m = ep::fibre_conductivity(
+      ep, {}, {cv.sigma_along_S_per_m, cv.sigma_across_S_per_m, cv.sigma_across_S_per_m});
+  solver_ = std::make_unique<ep::MonodomainSolver>(ep, sigma_m, regions, monodomain_settings(cfg));
+  ep::MonodomainSolver& solver = *solver_;
+
+  const double av = cfg.get_double("beat.av_delay_ms");
+  const double radius = std::max(4.0, 1.5 * dx),
+               strength = cfg.get_double("beat.stimulus_uA_per_cm3");
+  auto sphere = [&](const Eigen::Vector3d& c, double t0) {
+    ep::Stimulus s;
+    s.region = ep::Stimulus::Region::Sphere;
+    s.centre_mm = c, s.radius_mm = radius, s.start_ms = t0, s.duration_ms = 2,
+    s.strength_uA_per_cm3 = strength;
+    s.cycle_length_ms = cfg.get_double("beat.cycle_length_ms");
+    s.count = static_cast<int>(cfg.get_int("beat.beats"));
+    if (s.select(ep).empty()) throw Error("beat: a stimulus site holds no EP node");
+    solver.add_stimulus(s);
+  };
+  int sinus = -1;
+  for (int i = 0; i < ep.num_points(); ++i)
+    if (static_cast<int>(ep.point_data.at("chamber")(0, i)) == data::kRaMyocardium &&
+        (sinus < 0 || ep.points(2, i) > ep.points(2, sinus)))
+      sinus = i;
+  if (sinus >= 0) sphere(ep.points.col(sinus), 0);
+  const Eigen::Vector3d axis = model.long_axis;
+  Eigen::Vector3d septal =
+      centroid_of_chamber(ep, data::kRvMyocardium) - centroid_of_chamber(ep, data::kLvMyocardium);
+  septal = (septal - septal.dot(axis) * axis).normalized();
+  const Eigen::Vector3d anterior = axis.cross(septal);
+  sphere(ep.points.col(endocardial_site(model, data::kLvMyocardium, septal)), av);
+  sphere(ep.points.col(endocardial_site(model, data::kLvMyocardium, anterior)), av + 5);
+  sphere(ep.points.col(endocardial_site(model, data::kLvMyocardium, -anterior)), av + 5);
+  sphere(ep.points.col(endocardial_site(model, data::kRvMyocardium, septal)), av + 10);
+}
+
+} // namespace beatfield
