@@ -1,10 +1,18 @@
 #include "core/error.hpp"
 #include "core/io/mesh_files.hpp"
+#include "core/io/opencarp.hpp"
 #include "core/io/vtk_xml.hpp"
+#include "core/io/xdmf.hpp"
 #include "core/run_folder.hpp"
+#include "data/heart_model.hpp"
+#include "ecg/ecg_csv.hpp"
+#include "ecg/ecg_plot.hpp"
 #include "ecg/forward_solver.hpp"
+#include "ecg/leads.hpp"
+#include "ecg/wfdb.hpp"
 #include "studies/command_options.hpp"
 #include "studies/commands.hpp"
+#include "studies/torso_forward.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -43,29 +51,126 @@ std::map<int, double> parse_conductivities(const std::string& text) {
   return m;
 }
 
+// A Vm series on the model's EP mesh: XDMF series, a VTU (one frame) or openCARP .igb; the field
+// is vm_mV, or the only scalar point field.
+struct VmSeries {
+  std::vector<double> times_ms;
+  Eigen::MatrixXd vm_mV; // EP nodes x frames
+};
+
+Eigen::RowVectorXd scalar_field(const FieldMap& fields, const std::filesystem::path& file) {
+  if (auto it = fields.find("vm_mV"); it != fields.end()) return it->second.row(0);
+  const Eigen::MatrixXd* only = nullptr;
+  for (const auto& [name, f] : fields)
+    if (f.rows() == 1) {
+      if (only) throw FileError(file, "several scalar point fields and none named vm_mV");
+      only = &f;
+    }
+  if (!only) throw FileError(file, "no scalar point field (vm_mV) to read Vm from");
+  return only->row(0);
+}
+
+VmSeries read_vm(const std::filesystem::path& file, int ep_nodes) {
+  VmSeries v;
+  const std::string ext = file.extension().string();
+  if (ext == ".igb") {
+    io::IgbSeries s = io::read_igb(file);
+    v.times_ms = s.times_ms, v.vm_mV = std::move(s.values);
+  } else if (ext == ".xdmf") {
+    const io::XdmfSeries s = io::read_xdmf(file);
+    v.times_ms = s.times;
+    for (size_t k = 0; k < s.times.size(); ++k) {
+      const Eigen::RowVectorXd f = scalar_field(s.point_fields[k], file);
+      if (k == 0) v.vm_mV.resize(f.size(), static_cast<Eigen::Index>(s.times.size()));
+      if (f.size() != v.vm_mV.rows()) throw FileError(file, "frames differ in size");
+      v.vm_mV.col(static_cast<Eigen::Index>(k)) = f.transpose();
+    }
+  } else if (ext == ".vtu") {
+    const TetMesh m = io::read_vtu(file);
+    v.times_ms = {0};
+    v.vm_mV = scalar_field(m.point_data, file).transpose();
+  } else {
+    throw FileError(file, "Vm series must be .xdmf, .vtu or .igb");
+  }
+  if (v.vm_mV.rows() != ep_nodes)
+    throw FileError(file, "Vm has " + std::to_string(v.vm_mV.rows()) +
+                              " nodes, the model's EP mesh " + std::to_string(ep_nodes));
+  if (v.times_ms.empty()) throw FileError(file, "no frames");
+  return v;
+}
+
+// Mode (a): bring-your-own Vm on a model: 12 leads (CSV, WFDB, PNG) and the BSPM (XDMF).
+void forward_on_model(const std::filesystem::path& dir, const std::filesystem::path& vm_file,
+                      const CommandOptions& opts) {
+  const Config cfg = opts.resolve();
+  RunFolder run("forward", opts.out, command_line());
+  run.set_config(cfg);
+  const data::HeartModel model = data::read_model(dir);
+  const VmSeries vm = read_vm(vm_file, model.ep.num_points());
+  const double sigma_m[2] = {cfg.get_double("forward.monodomain_along_S_per_m"),
+                             cfg.get_double("forward.monodomain_across_S_per_m")};
+  const TorsoForward forward(model, cfg, bidomain_from_monodomain(sigma_m[0], sigma_m[1]));
+  io::XdmfWriter bspm(run.file("bspm.xdmf"), forward.body_surface().points,
+                      forward.body_surface().triangles, forward.body_surface().labels, false);
+  ecg::EcgRecord leads;
+  const int frames = static_cast<int>(vm.times_ms.size());
+  leads.fs_hz = frames > 1 ? 1000.0 / (vm.times_ms[1] - vm.times_ms[0]) : 1000;
+  leads.leads.assign(ecg::kTwelveLeads.begin(), ecg::kTwelveLeads.end());
+  leads.mV.resize(frames, 12);
+  leads.source = vm_file.string();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < frames; ++k) {
+    const TorsoForward::Frame f = forward.solve(vm.vm_mV.col(k));
+    leads.mV.row(k) = ecg::twelve_leads(f.electrodes_mV).transpose();
+    bspm.write_frame(vm.times_ms[k], {{"phi_mV", f.bspm_mV.transpose()}});
+  }
+  const double solve_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ecg::write_ecg_csv(run.file("leads.csv"), leads, vm.times_ms[0]);
+  ecg::write_wfdb(run.file("leads"), leads);
+  ecg::plot_twelve_leads(run.file("ecg.png"),
+                         {{&leads, vm_file.filename().string(), vm.times_ms[0]}},
+                         "beatfield forward: 12-lead ECG of " + vm_file.filename().string());
+  run.add_stage_time("forward_setup", forward.setup_seconds());
+  run.add_stage_time("forward_solves", solve_s);
+  run.set_metrics({{"frames", frames}, {"forward_ms_per_frame", 1e3 * solve_s / frames}});
+  run.finish("completed");
+  if (!opts.quiet)
+    std::printf("%d frames: leads.csv, leads.hea/.dat, ecg.png, bspm.xdmf in %s\n", frames,
+                run.path().string().c_str());
+}
+
 } // namespace
 
 void register_forward_command(CLI::App& app) {
   struct Args {
     CommandOptions opts;
-    std::filesystem::path mesh;
+    std::filesystem::path mesh, model, vm;
     std::string conductivity;
     std::vector<std::string> dipoles;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd =
       app.add_subcommand("forward", "extracellular forward problem on a labelled conductor mesh");
-  cmd->add_option("--mesh", a->mesh, "labelled P1 tet mesh (.vtu, .msh, .pts/.elem, .xdmf)")
-      ->required()
+  cmd->add_option("--model", a->model, "(a) a model folder (beatfield model build/import)")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--vm", a->vm, "(a) Vm on the model's EP mesh: .xdmf series, .vtu or .igb")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--mesh", a->mesh, "(b) labelled P1 tet mesh (.vtu, .msh, .pts/.elem, .xdmf)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--conductivity", a->conductivity,
-                  "LABEL=S_PER_M,... for every label of the mesh")
-      ->required();
+                  "(b) LABEL=S_PER_M,... for every label of the mesh");
   cmd->add_option("--dipole", a->dipoles,
-                  "X,Y,Z,PX,PY,PZ: position (mm) and moment (A m); repeatable")
-      ->required();
-  a->opts.add_to(*cmd, false);
+                  "(b) X,Y,Z,PX,PY,PZ: position (mm) and moment (A m); repeatable");
+  a->opts.add_to(*cmd);
   cmd->callback([a] {
+    if (!a->model.empty() || !a->vm.empty()) {
+      if (a->model.empty() || a->vm.empty()) throw Error("forward: --model and --vm go together");
+      forward_on_model(a->model, a->vm, a->opts);
+      return;
+    }
+    if (a->mesh.empty() || a->conductivity.empty() || a->dipoles.empty())
+      throw Error("forward: give --model and --vm, or --mesh, --conductivity and --dipole");
     RunFolder run("forward", a->opts.out, command_line());
     TetMesh mesh = io::read_tet_mesh(a->mesh);
     std::vector<Eigen::Vector3d> x, p;

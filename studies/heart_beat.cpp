@@ -178,6 +178,8 @@ void run_heart_beat(const Config& cfg, RunFolder& run, bool quiet) {
                    {"ventricular_activation_end_ms", last},
                    {"ventricular_activation_duration_ms", last - av},
                    {"ep_seconds", ep_s},
+                   {"sigma_m_along_S_per_m", cv.sigma_along_S_per_m},
+                   {"sigma_m_across_S_per_m", cv.sigma_across_S_per_m},
                    {"forward_setup_seconds", forward.setup_seconds()},
                    {"forward_ms_per_frame", 1e3 * fwd_s / frames},
                    {"frames", frames},

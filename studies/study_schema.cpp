@@ -73,6 +73,12 @@ const Schema& study_schema() {
                          "sinus-node stimulus to the first ventricular root site"));
     s.add(number_setting("beat.stimulus_uA_per_cm3", 100000.0, "uA/cm^3", 0, 1e8,
                          "strength of the sinus-node and root-site stimuli (2 ms)"));
+    s.add(number_setting("forward.monodomain_along_S_per_m", 0.1334, "S/m", 1e-6, 100,
+                         "forward --model: myocardial monodomain conductivity along fibres (the "
+                         "Niederer et al. 2011 harmonic mean); sigma_i and sigma_e follow from the "
+                         "benchmark's ratios"));
+    s.add(number_setting("forward.monodomain_across_S_per_m", 0.0176, "S/m", 1e-6, 100,
+                         "forward --model: the same across fibres"));
     s.add(choice_setting("model.preset", "default", {"coarse", "default", "fine"},
                          "built-in heart-in-torso resolution (coarse: tests and CI)"));
     s.add(number_setting("model.heart_mm", 0.0, "mm", 0, 50,

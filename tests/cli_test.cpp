@@ -1,4 +1,7 @@
 // End to end: the beatfield program as a user runs it.
+#include "core/io/opencarp.hpp"
+#include "core/io/vtk_xml.hpp"
+#include "core/io/xdmf.hpp"
 #include "ecg/ecg_csv.hpp"
 #include "ecg/signal_filters.hpp"
 #include "test_helpers.hpp"
@@ -293,4 +296,50 @@ TEST(Cli, BeatOnTheCoarseModelGivesAPhysiologicalQrs) {
   EXPECT_GT(-qrs_extreme("aVR", false), qrs_extreme("aVR", true));
   EXPECT_GT(-qrs_extreme("V1", false), qrs_extreme("V1", true));
   EXPECT_GT(qrs_extreme("II", true), 0.2); // mV
+
+  // forward --model --vm with the beat's own Vm snapshots (every 5 ms) and conductivities gives
+  // the beat's leads at those instants; the same Vm as float32 openCARP .igb to float round-off.
+  const std::string model_dir = json_of(out / "manifest.json")["model"]["folder"];
+  const std::string sigma = " --set forward.monodomain_along_S_per_m=" +
+                            std::to_string(m["sigma_m_along_S_per_m"].get<double>()) +
+                            " --set forward.monodomain_across_S_per_m=" +
+                            std::to_string(m["sigma_m_across_S_per_m"].get<double>());
+  ASSERT_EQ(run("forward --quiet --model " + model_dir + " --vm " + (out / "vm.xdmf").string() +
+                    sigma + " --out " + (dir / "fwd").string(),
+                dir / "fwd.txt"),
+            0)
+      << beatfield::test::read_text(dir / "fwd.txt");
+  const auto again = beatfield::ecg::read_ecg_csv(dir / "fwd" / "leads.csv");
+  ASSERT_EQ(again.num_samples(), 45);
+  const double scale = ecg.mV.cwiseAbs().maxCoeff();
+  for (int k = 0; k < again.num_samples(); ++k)
+    for (int c = 0; c < 12; ++c)
+      ASSERT_NEAR(again.mV(k, c), ecg.mV(5 * k, c), 1e-4 * scale)
+          << "sample " << k << " lead " << c;
+  const auto series = beatfield::io::read_xdmf(out / "vm.xdmf");
+  beatfield::io::IgbSeries igb;
+  igb.times_ms = series.times;
+  igb.values.resize(series.point_fields[0].at("vm_mV").cols(),
+                    static_cast<Eigen::Index>(series.times.size()));
+  for (size_t k = 0; k < series.times.size(); ++k)
+    igb.values.col(static_cast<Eigen::Index>(k)) =
+        series.point_fields[k].at("vm_mV").row(0).transpose();
+  beatfield::io::write_igb(dir / "vm.igb", igb);
+  ASSERT_EQ(run("forward --quiet --model " + model_dir + " --vm " + (dir / "vm.igb").string() +
+                    sigma + " --out " + (dir / "fwd_igb").string(),
+                dir / "igb.txt"),
+            0)
+      << beatfield::test::read_text(dir / "igb.txt");
+  const auto from_igb = beatfield::ecg::read_ecg_csv(dir / "fwd_igb" / "leads.csv");
+  EXPECT_LT((from_igb.mV - again.mV).cwiseAbs().maxCoeff(), 1e-3 * scale);
+  // A Vm that is not on the EP mesh is an error naming the file.
+  beatfield::TetMesh wrong = beatfield::io::read_vtu(model_dir + "/conductor.vtu");
+  wrong.point_data = {{"vm_mV", Eigen::RowVectorXd::Zero(wrong.num_points())}};
+  beatfield::io::write_vtu(dir / "wrong.vtu", wrong);
+  EXPECT_NE(run("forward --model " + model_dir + " --vm " + (dir / "wrong.vtu").string() +
+                    " --out " + (dir / "bad").string(),
+                dir / "bad.txt"),
+            0);
+  EXPECT_NE(beatfield::test::read_text(dir / "bad.txt").find("wrong.vtu"), std::string::npos);
+  EXPECT_NE(beatfield::test::read_text(dir / "bad.txt").find("EP mesh"), std::string::npos);
 }

@@ -2,7 +2,11 @@
 
 #include "core/error.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace beatfield::io {
@@ -81,6 +85,82 @@ TetMesh read_opencarp(const std::filesystem::path& base, double mm_per_unit) {
   }
   m.validate(elem.string());
   return m;
+}
+
+IgbSeries read_igb(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw FileError(file, "cannot open");
+  std::string header(1024, '\0');
+  if (!in.read(header.data(), 1024)) throw FileError(file, "shorter than the 1024-byte IGB header");
+  std::map<std::string, std::string> h;
+  std::istringstream words(header.substr(0, header.find('\0')));
+  for (std::string w; words >> w;)
+    if (auto c = w.find(':'); c != std::string::npos) h[w.substr(0, c)] = w.substr(c + 1);
+  auto number = [&](const char* key, double fallback) {
+    auto it = h.find(key);
+    if (it == h.end()) return fallback;
+    try {
+      return std::stod(it->second);
+    } catch (const std::exception&) {
+      throw FileError(file, std::string("IGB header: bad value of ") + key);
+    }
+  };
+  const long nx = std::lround(number("x", -1)), ny = std::lround(number("y", 1)),
+             nz = std::lround(number("z", 1)), nt = std::lround(number("t", -1));
+  if (nx <= 0 || nt <= 0 || ny <= 0 || nz <= 0)
+    throw FileError(file, "IGB header: missing or bad x/y/z/t");
+  const std::string type = h.count("type") ? h["type"] : "float";
+  if (type != "float" && type != "double")
+    throw FileError(file, "IGB type '" + type + "' is not float or double");
+  const bool big = h.count("systeme") && h["systeme"] == "big_endian";
+  const long n = nx * ny * nz;
+  IgbSeries s;
+  s.values.resize(n, nt);
+  const size_t width = type == "float" ? 4 : 8;
+  std::vector<unsigned char> buf(width * n);
+  for (long t = 0; t < nt; ++t) {
+    if (!in.read(reinterpret_cast<char*>(buf.data()), static_cast<std::streamsize>(buf.size())))
+      throw FileError(file,
+                      "data ends at frame " + std::to_string(t) + " of " + std::to_string(nt));
+    for (long i = 0; i < n; ++i) {
+      unsigned char* b = buf.data() + width * i;
+      if (big) std::reverse(b, b + width);
+      if (width == 4) {
+        float f;
+        std::memcpy(&f, b, 4);
+        s.values(i, t) = f;
+      } else {
+        double d;
+        std::memcpy(&d, b, 8);
+        s.values(i, t) = d;
+      }
+    }
+  }
+  const double org = number("org_t", 0);
+  const double inc = number("inc_t", nt > 1 ? number("dim_t", nt - 1) / (nt - 1) : 1);
+  for (long t = 0; t < nt; ++t) s.times_ms.push_back(org + inc * t);
+  return s;
+}
+
+void write_igb(const std::filesystem::path& file, const IgbSeries& s) {
+  std::ofstream out(file, std::ios::binary);
+  if (!out) throw FileError(file, "cannot write");
+  const long nt = s.values.cols();
+  const double inc = nt > 1 ? s.times_ms[1] - s.times_ms[0] : 1;
+  std::ostringstream h;
+  h << "x:" << s.values.rows() << " y:1 z:1 t:" << nt
+    << " type:float systeme:little_endian org_t:" << (nt ? s.times_ms[0] : 0) << " inc_t:" << inc
+    << " dim_t:" << inc * (nt - 1) << " unites:mV\n";
+  std::string header = h.str();
+  header.resize(1024, ' ');
+  header[1023] = '\f';
+  out.write(header.data(), 1024);
+  for (long t = 0; t < nt; ++t)
+    for (long i = 0; i < s.values.rows(); ++i) {
+      const float f = static_cast<float>(s.values(i, t));
+      out.write(reinterpret_cast<const char*>(&f), 4);
+    }
+  if (!out) throw FileError(file, "write failed");
 }
 
 } // namespace beatfield::io
