@@ -189,6 +189,13 @@ TEST(Cli, AFailedRunIsMarkedInItsManifest) {
             std::string::npos);
   EXPECT_NE(json_of(dir / "f/manifest.json")["status"].get<std::string>().find("failed"),
             std::string::npos);
+  // A mesh label without a conductivity is an error naming the label.
+  EXPECT_NE(run("forward --mesh " + (dir / "s.vtu").string() +
+                    " --conductivity 2=0.2 --dipole 0,0,0,0,0,1 --out " + (dir / "g").string(),
+                dir / "3.txt"),
+            0);
+  EXPECT_NE(beatfield::test::read_text(dir / "3.txt").find("label 1"), std::string::npos)
+      << beatfield::test::read_text(dir / "3.txt");
 }
 
 TEST(Cli, ModelBuildWritesMeshesPreviewAndMetrics) {
@@ -341,5 +348,18 @@ TEST(Cli, BeatOnTheCoarseModelGivesAPhysiologicalQrs) {
                 dir / "bad.txt"),
             0);
   EXPECT_NE(beatfield::test::read_text(dir / "bad.txt").find("wrong.vtu"), std::string::npos);
+  // A model whose electrode file lacks V3 names the missing electrode.
+  const auto copy = dir / "model_without_v3";
+  std::filesystem::copy(model_dir, copy, std::filesystem::copy_options::recursive);
+  std::string csv = beatfield::test::read_text(copy / "electrodes.csv");
+  const auto v3 = csv.find("\nV3,");
+  csv.erase(v3 + 1, csv.find('\n', v3 + 1) - v3);
+  beatfield::test::write_text(copy / "electrodes.csv", csv);
+  EXPECT_NE(run("forward --model " + copy.string() + " --vm " + (out / "vm.xdmf").string() +
+                    " --out " + (dir / "bad2").string(),
+                dir / "bad2.txt"),
+            0);
+  EXPECT_NE(beatfield::test::read_text(dir / "bad2.txt").find("electrode V3"), std::string::npos)
+      << beatfield::test::read_text(dir / "bad2.txt");
   EXPECT_NE(beatfield::test::read_text(dir / "bad.txt").find("EP mesh"), std::string::npos);
 }
