@@ -119,11 +119,24 @@ void forward_on_model(const std::filesystem::path& dir, const std::filesystem::p
   leads.mV.resize(frames, 12);
   leads.source = vm_file.string();
   const auto t0 = std::chrono::steady_clock::now();
+  Eigen::VectorXd peak_frame;
+  double peak_rms = -1, peak_ms = 0;
   for (int k = 0; k < frames; ++k) {
     const TorsoForward::Frame f = forward.solve(vm.vm_mV.col(k));
     leads.mV.row(k) = ecg::twelve_leads(f.electrodes_mV).transpose();
     bspm.write_frame(vm.times_ms[k], {{"phi_mV", f.bspm_mV.transpose()}});
+    if (const double rms = f.bspm_mV.norm(); rms > peak_rms)
+      peak_rms = rms, peak_frame = f.bspm_mV, peak_ms = vm.times_ms[k];
   }
+  // The body-surface potentials of the frame with the largest surface RMS, as CSV.
+  std::ofstream csv(run.file("surface_potentials.csv"));
+  csv << "node,x,y,z,phi_mV\n";
+  csv.precision(10);
+  const SurfaceMesh& body = forward.body_surface();
+  for (int i = 0; i < body.num_points(); ++i)
+    csv << i << ',' << body.points(0, i) << ',' << body.points(1, i) << ',' << body.points(2, i)
+        << ',' << peak_frame[i] << '\n';
+  run.set_metric("surface_csv_time_ms", peak_ms);
   const double solve_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ecg::write_ecg_csv(run.file("leads.csv"), leads, vm.times_ms[0]);

@@ -317,6 +317,10 @@ TEST(Cli, BeatOnTheCoarseModelGivesAPhysiologicalQrs) {
             0)
       << beatfield::test::read_text(dir / "fwd.txt");
   const auto again = beatfield::ecg::read_ecg_csv(dir / "fwd" / "leads.csv");
+  const std::string surface_csv =
+      beatfield::test::read_text(dir / "fwd" / "surface_potentials.csv");
+  EXPECT_EQ(surface_csv.rfind("node,x,y,z,phi_mV\n", 0), 0u);
+  EXPECT_GT(std::count(surface_csv.begin(), surface_csv.end(), '\n'), 1000);
   ASSERT_EQ(again.num_samples(), 45);
   const double scale = ecg.mV.cwiseAbs().maxCoeff();
   for (int k = 0; k < again.num_samples(); ++k)
