@@ -1,4 +1,5 @@
 #include "core/error.hpp"
+#include "core/mesh_measures.hpp"
 #include "data/heart_model.hpp"
 #include "data/implicit_mesher.hpp"
 #include "data/model_labels.hpp"
@@ -14,15 +15,10 @@
 namespace beatfield::data {
 namespace {
 
-// Swaps two vertices of every negatively oriented cell (CGAL's orientation is not guaranteed
-// after our renumbering conventions).
+// Swaps two vertices of every negatively oriented cell, so det J > 0 everywhere.
 void orient_positively(TetMesh& m) {
-  for (int c = 0; c < m.num_cells(); ++c) {
-    Eigen::Matrix3d J;
-    for (int k = 0; k < 3; ++k)
-      J.col(k) = m.points.col(m.cells(k + 1, c)) - m.points.col(m.cells(0, c));
-    if (J.determinant() < 0) std::swap(m.cells(1, c), m.cells(2, c));
-  }
+  for (int c = 0; c < m.num_cells(); ++c)
+    if (cell_volume(m, c) < 0) std::swap(m.cells(1, c), m.cells(2, c));
 }
 
 std::map<int, double> conductor_sizes(const ModelSettings& s) {

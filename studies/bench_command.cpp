@@ -94,8 +94,8 @@ void bench_ionic(RunFolder& run) {
   omp_set_num_threads(omp_get_max_threads());
 }
 
-// Forward-solver cost on a three-shell sphere conductor (stand-in for the torso until the
-// built-in model exists): assembly + factorisation once, then one solve per source.
+// Forward-solver cost on a three-shell sphere conductor: assembly + factorisation once, then one
+// solve per source.
 void bench_forward(double max_volume, RunFolder& run) {
   using clock = std::chrono::steady_clock;
   auto t0 = clock::now();
