@@ -34,7 +34,8 @@ public:
   virtual void rhs(const double* y, double i_stim, double* dydt) const = 0;
 };
 
-// Model ids: ms, tt2006-endo, tt2006-m, tt2006-epi. Throws Error listing them for an unknown id.
+// Model ids: ms, tt2006-{endo,m,epi}, ord-{endo,m,epi} (Dutta sodium current),
+// ord-original-{endo,m,epi}, courtemanche. Throws Error listing them for an unknown id.
 std::unique_ptr<IonicModel> make_ionic_model(const std::string& id);
 std::vector<std::string> ionic_model_ids();
 

@@ -43,14 +43,13 @@ double ik1_rectification_table(double x) {
 
 } // namespace
 
-void TenTusscher2006::voltage_terms(double v, const Params& p, double* vt) {
-  // Fast sodium current gates.
-  vt[kMInf] = 1.0 / std::pow(1.0 + std::exp((-56.86 - v) / 9.03), 2);
-  vt[kMTau] =
-      1.0 / (1.0 + std::exp((-60.0 - v) / 5.0)) *
-      (0.1 / (1.0 + std::exp((v + 35.0) / 5.0)) + 0.1 / (1.0 + std::exp((v - 50.0) / 200.0)));
-  vt[kHJInf] = 1.0 / std::pow(1.0 + std::exp((v + 71.55) / 7.43), 2);
-  double ah, bh, aj, bj;
+TenTusscherSodiumGates ten_tusscher_sodium_gates(double v) {
+  TenTusscherSodiumGates g;
+  g.m_inf = 1.0 / std::pow(1.0 + std::exp((-56.86 - v) / 9.03), 2);
+  g.m_tau = 1.0 / (1.0 + std::exp((-60.0 - v) / 5.0)) *
+            (0.1 / (1.0 + std::exp((v + 35.0) / 5.0)) + 0.1 / (1.0 + std::exp((v - 50.0) / 200.0)));
+  g.hj_inf = 1.0 / std::pow(1.0 + std::exp((v + 71.55) / 7.43), 2);
+  double ah = 0.0, bh, aj = 0.0, bj;
   if (v < -40.0) {
     ah = 0.057 * std::exp(-(v + 80.0) / 6.8);
     bh = 2.7 * std::exp(0.079 * v) + 3.1e5 * std::exp(0.3485 * v);
@@ -58,13 +57,18 @@ void TenTusscher2006::voltage_terms(double v, const Params& p, double* vt) {
          (1.0 + std::exp(0.311 * (v + 79.23)));
     bj = 0.02424 * std::exp(-0.01052 * v) / (1.0 + std::exp(-0.1378 * (v + 40.14)));
   } else {
-    ah = 0.0;
     bh = 0.77 / (0.13 * (1.0 + std::exp(-(v + 10.66) / 11.1)));
-    aj = 0.0;
     bj = 0.6 * std::exp(0.057 * v) / (1.0 + std::exp(-0.1 * (v + 32.0)));
   }
-  vt[kHTau] = 1.0 / (ah + bh);
-  vt[kJTau] = 1.0 / (aj + bj);
+  g.h_tau = 1.0 / (ah + bh);
+  g.j_tau = 1.0 / (aj + bj);
+  return g;
+}
+
+void TenTusscher2006::voltage_terms(double v, const Params& p, double* vt) {
+  const TenTusscherSodiumGates na = ten_tusscher_sodium_gates(v);
+  vt[kMInf] = na.m_inf, vt[kMTau] = na.m_tau, vt[kHJInf] = na.hj_inf, vt[kHTau] = na.h_tau,
+  vt[kJTau] = na.j_tau;
   // Delayed rectifiers.
   vt[kXr1Inf] = sigmoid((-26.0 - v) / 7.0);
   vt[kXr1Tau] =

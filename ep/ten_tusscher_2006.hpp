@@ -3,6 +3,13 @@
 
 namespace beatfield::ep {
 
+// Gates of the TT2006 fast sodium current (m^3 h j; h and j share their steady state), also
+// used by the Dutta variant of O'Hara-Rudy.
+struct TenTusscherSodiumGates {
+  double m_inf, m_tau, hj_inf, h_tau, j_tau; // tau in ms
+};
+TenTusscherSodiumGates ten_tusscher_sodium_gates(double v_mV);
+
 // ten Tusscher & Panfilov 2006 (Am J Physiol 291:H1088) human ventricular myocyte, endo / M / epi,
 // after the CellML model on the Physiome repository (workspace 80d). Calcium in mM, volumes in
 // um^3.

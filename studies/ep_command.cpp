@@ -1,3 +1,4 @@
+#include "ep/isometric_twitch.hpp"
 #include "ep/limit_cycle.hpp"
 #include "studies/command_options.hpp"
 #include "studies/commands.hpp"
@@ -69,8 +70,8 @@ void register_ep_command(CLI::App& app) {
 
   struct PaceArgs {
     CommandOptions opts;
-    std::string model = "tt2006-epi", integrator = "cvode";
-    double cl_ms = 850, tolerance = 1e-4, dt_ms = 0.01;
+    std::string model = "tt2006-epi", integrator = "cvode", tension;
+    double cl_ms = 850, tolerance = 1e-4, dt_ms = 0.01, stretch = 1.0;
     int max_beats = 1000;
   };
   auto pa = std::make_shared<PaceArgs>();
@@ -84,6 +85,10 @@ void register_ep_command(CLI::App& app) {
       ->capture_default_str();
   pace->add_option("--integrator", pa->integrator, "cvode or rush-larsen")->capture_default_str();
   pace->add_option("--dt", pa->dt_ms, "rush-larsen time step in ms")->capture_default_str();
+  pace->add_option("--tension", pa->tension,
+                   "also drive this tension model (land2017) with the limit-cycle calcium");
+  pace->add_option("--stretch", pa->stretch, "fibre stretch of the isometric twitch")
+      ->capture_default_str();
   pa->opts.add_to(*pace, false);
   pace->callback([pa] {
     RunFolder run("pace", pa->opts.out, command_line());
@@ -94,10 +99,28 @@ void register_ep_command(CLI::App& app) {
                                                       pa->max_beats, pa->integrator, pa->dt_ms);
     nlohmann::json states = nlohmann::json::object();
     for (size_t k = 0; k < lc.state.size(); ++k) states[model->state_names()[k]] = lc.state[k];
-    std::ofstream(run.file("states.json")) << nlohmann::json{
-        {"model", pa->model},
-        {"cycle_length_ms", pa->cl_ms},
-        {"state", states}}.dump(2);
+    nlohmann::json out = {{"model", pa->model}, {"cycle_length_ms", pa->cl_ms}, {"state", states}};
+    if (!pa->tension.empty()) {
+      // Ten repetitions of the limit-cycle calcium bring the slow tropomyosin state to its own
+      // periodic regime.
+      const auto tension = ep::make_tension_model(pa->tension);
+      const ep::TwitchTrace tw = ep::isometric_twitch(*tension, lc.last_beat, pa->stretch, 10);
+      nlohmann::json ts = nlohmann::json::object();
+      for (size_t k = 0; k < tw.final_state.size(); ++k)
+        ts[tension->state_names()[k]] = tw.final_state[k];
+      out["tension_model"] = pa->tension;
+      out["tension_state"] = ts;
+      std::ofstream csv(run.file("twitch.csv"));
+      csv << "t_ms,cai_mM,tension_kPa\n";
+      for (size_t k = 0; k < tw.t_ms.size(); ++k)
+        csv << tw.t_ms[k] << ',' << lc.last_beat.cai_mM[k + 1] << ',' << tw.tension_kPa[k] << '\n';
+      run.set_metric("peak_tension_kPa", tw.peak_kPa);
+      run.set_metric("time_to_peak_tension_ms", tw.time_to_peak_ms - protocol.stimulus_start_ms);
+      std::printf("%s at stretch %.3f: peak tension %.2f kPa, %.0f ms after the stimulus\n",
+                  pa->tension.c_str(), pa->stretch, tw.peak_kPa,
+                  tw.time_to_peak_ms - protocol.stimulus_start_ms);
+    }
+    std::ofstream(run.file("states.json")) << out.dump(2);
     run.set_metric("apd90_ms", lc.apd90_ms);
     run.set_metric("apd50_ms", lc.apd50_ms);
     run.set_metric("resting_vm_mV", lc.resting_mV);

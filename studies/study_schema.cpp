@@ -1,5 +1,7 @@
 #include "studies/study_schema.hpp"
 
+#include "ep/ionic_model.hpp"
+
 namespace beatfield {
 
 const Schema& study_schema() {
@@ -33,8 +35,9 @@ const Schema& study_schema() {
                          "initial potential inside the corner sphere (0 elsewhere)"));
     s.add(number_setting("diffusion.initial_radius_mm", 1.5, "mm", 0, 1000,
                          "radius of the initial sphere at the origin corner"));
-    s.add(choice_setting("ep.model", "tt2006-epi", {"ms", "tt2006-endo", "tt2006-m", "tt2006-epi"},
-                         "ionic model"));
+    s.add(choice_setting("ep.model", "tt2006-epi", ep::ionic_model_ids(),
+                         "ionic model (tt2006-* and ord-*: the family, endo cells in the "
+                         "ventricular endo layer, epi elsewhere)"));
     s.add(number_setting("ep.dt_ms", 0.02, "ms", 1e-4, 1, "monodomain time step"));
     s.add(number_setting("ep.theta", 0.5, "", 0.5, 1,
                          "diffusion time scheme: 0.5 Crank-Nicolson, 1 backward Euler"));

@@ -1,0 +1,92 @@
+#include "ep/land_2017.hpp"
+
+#include "core/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace beatfield::ep {
+
+std::vector<std::string> Land2017::state_names() const {
+  return {"XS", "XW", "CaTRPN", "TmBlocked", "ZetaS", "ZetaW"};
+}
+
+std::vector<double> Land2017::initial_state() const {
+  return {0.0, 0.0, 0.0, 1.0, 0.0, 0.0};
+}
+
+Land2017::Linear Land2017::linear_rates(const double* y, double cai_mM, double stretch,
+                                        double rate) const {
+  const Params& p = p_;
+  // Rates derived so that the steady state at full activation has the duty ratios r_w, r_s
+  // and the distortion decay matches phi (Land 2017, eqs. 4-12).
+  const double k_wu = p.k_uw_per_ms * (1.0 / p.r_w - 1.0) - p.k_ws_per_ms;
+  const double k_su = p.k_ws_per_ms * p.r_w * (1.0 / p.r_s - 1.0);
+  const double c_w = p.phi * p.k_uw_per_ms * (1.0 - p.r_w) / p.r_w;
+  const double c_s = p.phi * p.k_ws_per_ms * p.r_w * (1.0 - p.r_s) / p.r_s;
+  const double a = p.a_eff * p.r_s / (p.r_s + p.r_w * (1.0 - p.r_s));
+  const double k_b =
+      p.k_u_per_ms * std::pow(p.trpn50, p.n_tm) / (1.0 - p.r_s - p.r_w * (1.0 - p.r_s));
+  const double lambda = std::min(stretch, 1.2);
+  // Strained strong crossbridges detach faster outside the zeta range [-1, 0].
+  const double zs = y[ZetaS], zw = y[ZetaW];
+  const double gamma_su = p.gamma_s * std::max(zs > 0 ? zs : 0.0, zs < -1 ? -zs - 1 : 0.0);
+  const double gamma_wu = p.gamma_w * std::abs(zw);
+  const double ca50 = p.ca50_uM + p.beta1 * (lambda - 1.0); // uM
+  const double bound = std::pow(std::max(cai_mM, 0.0) * 1000.0 / ca50, p.n_trpn);
+  const double trpn = std::max(y[CaTRPN], 1e-12);
+  const double unblock = std::min(std::pow(trpn, -0.5 * p.n_tm), 100.0);
+  Linear l{};
+  l.source[XS] = p.k_ws_per_ms * y[XW];
+  l.sink[XS] = k_su + gamma_su;
+  l.source[XW] = p.k_uw_per_ms * (1.0 - y[TmBlocked] - y[XS]); // k_uw XU with XU = 1 - B - XS - XW
+  l.sink[XW] = p.k_uw_per_ms + k_wu + p.k_ws_per_ms + gamma_wu;
+  l.source[CaTRPN] = p.k_trpn_per_ms * bound;
+  l.sink[CaTRPN] = p.k_trpn_per_ms * (bound + 1.0);
+  l.source[TmBlocked] = k_b * unblock * (1.0 - y[XS] - y[XW]);
+  l.sink[TmBlocked] = k_b * unblock + p.k_u_per_ms * std::pow(trpn, 0.5 * p.n_tm);
+  l.source[ZetaS] = a * rate;
+  l.sink[ZetaS] = c_s;
+  l.source[ZetaW] = a * rate;
+  l.sink[ZetaW] = c_w;
+  return l;
+}
+
+double Land2017::tension_kPa(const double* y, double stretch) const {
+  const double lambda = std::min(stretch, 1.2);
+  const double overlap =
+      std::max(0.0, 1.0 + p_.beta0 * (lambda + std::min(lambda, 0.87) - 1.87)); // h(lambda)
+  return overlap * p_.t_ref_kPa / p_.r_s * ((y[ZetaS] + 1.0) * y[XS] + y[ZetaW] * y[XW]);
+}
+
+void Land2017::rhs(const double* y, double cai, double stretch, double rate, double* dydt) const {
+  const Linear l = linear_rates(y, cai, stretch, rate);
+  for (int k = 0; k < kNumStates; ++k) dydt[k] = l.source[k] - l.sink[k] * y[k];
+}
+
+void Land2017::step(int n, double dt, const double* cai, const double* stretch, const double* rate,
+                    double* states, double* tension) const {
+#pragma omp parallel for schedule(static) if (n > 512)
+  for (int i = 0; i < n; ++i) {
+    double y[kNumStates];
+    for (int k = 0; k < kNumStates; ++k) y[k] = states[static_cast<size_t>(k) * n + i];
+    const Linear l = linear_rates(y, cai[i], stretch[i], rate[i]);
+    for (int k = 0; k < kNumStates; ++k) {
+      const double steady = l.source[k] / l.sink[k];
+      y[k] = steady + (y[k] - steady) * std::exp(-dt * l.sink[k]);
+      states[static_cast<size_t>(k) * n + i] = y[k];
+    }
+    tension[i] = tension_kPa(y, stretch[i]);
+  }
+}
+
+std::vector<std::string> tension_model_ids() {
+  return {"land2017"};
+}
+
+std::unique_ptr<TensionModel> make_tension_model(const std::string& id) {
+  if (id == "land2017") return std::make_unique<Land2017>();
+  throw Error("unknown tension model '" + id + "' (known: land2017)");
+}
+
+} // namespace beatfield::ep

@@ -1,0 +1,35 @@
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace beatfield::ep {
+
+// A cell-level active tension model driven by cytosolic calcium, fibre stretch lambda and its
+// rate. States are structure-of-arrays like the ionic models (state k of cell i at k * n + i).
+class TensionModel {
+public:
+  virtual ~TensionModel() = default;
+  virtual std::string id() const = 0;
+  virtual std::vector<std::string> state_names() const = 0;
+  // Resting state at lambda = 1 and diastolic calcium.
+  virtual std::vector<double> initial_state() const = 0;
+  int num_states() const { return static_cast<int>(state_names().size()); }
+
+  // Advances cells [0, n) by dt with the inputs held over the step (exponential update of each
+  // state, stable for steps of a millisecond), then writes their active tension (kPa).
+  virtual void step(int n, double dt_ms, const double* cai_mM, const double* stretch,
+                    const double* stretch_rate_per_ms, double* states,
+                    double* tension_kPa) const = 0;
+  // Active tension of one cell (AoS state) at stretch lambda.
+  virtual double tension_kPa(const double* y, double stretch) const = 0;
+  // Right-hand side of one cell for reference integrators.
+  virtual void rhs(const double* y, double cai_mM, double stretch, double stretch_rate_per_ms,
+                   double* dydt) const = 0;
+};
+
+// Model ids: land2017. Throws Error listing them for an unknown id.
+std::unique_ptr<TensionModel> make_tension_model(const std::string& id);
+std::vector<std::string> tension_model_ids();
+
+} // namespace beatfield::ep

@@ -1,0 +1,130 @@
+#include "core/error.hpp"
+#include "ep/isometric_twitch.hpp"
+#include "ep/land_2017.hpp"
+#include "ep/single_cell.hpp"
+
+#include <cmath>
+#include <gtest/gtest.h>
+
+using namespace beatfield;
+
+namespace {
+
+// Land 2017 isometric steady state in closed form (zeta = 0): troponin from its binding
+// equilibrium, then the linear balance of blocked, unblocked, weak and strong fractions.
+double steady_tension_kPa(const ep::Land2017Params& p, double ca_uM, double lambda) {
+  const double lm = std::min(lambda, 1.2);
+  const double ca50 = p.ca50_uM + p.beta1 * (lm - 1.0);
+  const double b = std::pow(ca_uM / ca50, p.n_trpn), trpn = b / (1.0 + b);
+  const double kwu = p.k_uw_per_ms * (1.0 / p.r_w - 1.0) - p.k_ws_per_ms;
+  const double ksu = p.k_ws_per_ms * p.r_w * (1.0 / p.r_s - 1.0);
+  const double kb =
+      p.k_u_per_ms * std::pow(p.trpn50, p.n_tm) / (1.0 - p.r_s - p.r_w * (1.0 - p.r_s));
+  const double w_per_u = p.k_uw_per_ms / (kwu + p.k_ws_per_ms), s_per_w = p.k_ws_per_ms / ksu;
+  const double blocked_per_u = kb * std::min(std::pow(trpn, -0.5 * p.n_tm), 100.0) /
+                               (p.k_u_per_ms * std::pow(trpn, 0.5 * p.n_tm));
+  const double xu = 1.0 / (1.0 + w_per_u + w_per_u * s_per_w + blocked_per_u);
+  const double xs = w_per_u * s_per_w * xu;
+  const double h = std::max(0.0, 1.0 + p.beta0 * (lm + std::min(lm, 0.87) - 1.87));
+  return h * p.t_ref_kPa / p.r_s * xs;
+}
+
+// Integrates the model at constant inputs for `ms` with 0.5 ms exponential steps.
+std::vector<double> settle(const ep::Land2017& m, std::vector<double> y, double ca_uM,
+                           double lambda, double rate, double ms, double* ta) {
+  const double cai = ca_uM * 1e-3;
+  for (int k = 0; k < ms / 0.5; ++k) m.step(1, 0.5, &cai, &lambda, &rate, y.data(), ta);
+  return y;
+}
+
+} // namespace
+
+TEST(Land2017, SteadyIsometricTensionMatchesTheClosedForm) {
+  const ep::Land2017 m;
+  for (const double ca : {0.3, 0.6, 0.8, 1.2, 3.0})
+    for (const double lambda : {1.0, 1.1}) {
+      double ta;
+      settle(m, m.initial_state(), ca, lambda, 0.0, 4000.0, &ta);
+      const double expected = steady_tension_kPa(m.params(), ca, lambda);
+      EXPECT_NEAR(ta, expected, 1e-6 * expected + 1e-9) << ca << " uM, lambda " << lambda;
+    }
+}
+
+TEST(Land2017, ForcePCaRelationAndLengthDependence) {
+  // Hill fit of the steady force-calcium curve: Ca50 where T = Tmax / 2, Hill coefficient from
+  // the log-slope there, n_H = 4 Ca50 T'(Ca50) / Tmax. Land et al. 2017 fit the human skinned
+  // data (their Fig. 3) with a Hill curve around pCa50 ~ 6.1-6.2 and n_H ~ 3-6; the model
+  // parameters reproduce a curve in that range, and stretch sensitises (beta1 < 0) and raises
+  // the maximum (overlap, beta0).
+  const ep::Land2017Params p;
+  auto fit = [&](double lambda, double* nh) {
+    const double tmax = steady_tension_kPa(p, 100.0, lambda);
+    double lo = 0.01, hi = 10.0;
+    for (int it = 0; it < 200; ++it) {
+      const double mid = std::sqrt(lo * hi);
+      (steady_tension_kPa(p, mid, lambda) < 0.5 * tmax ? lo : hi) = mid;
+    }
+    const double c50 = std::sqrt(lo * hi), dc = 1e-6 * c50;
+    const double slope =
+        (steady_tension_kPa(p, c50 + dc, lambda) - steady_tension_kPa(p, c50 - dc, lambda)) /
+        (2 * dc);
+    *nh = 4.0 * c50 * slope / tmax;
+    return c50;
+  };
+  double nh1, nh11;
+  const double c50_1 = fit(1.0, &nh1), c50_11 = fit(1.1, &nh11);
+  std::printf("Land 2017 force-pCa: lambda 1.0 pCa50 %.3f n_H %.2f; lambda 1.1 pCa50 %.3f\n",
+              6.0 - std::log10(c50_1), nh1, 6.0 - std::log10(c50_11));
+  EXPECT_GT(6.0 - std::log10(c50_1), 5.9);
+  EXPECT_LT(6.0 - std::log10(c50_1), 6.4);
+  EXPECT_GT(nh1, 2.5);
+  EXPECT_LT(nh1, 7.0);
+  EXPECT_LT(c50_11, c50_1);
+  EXPECT_GT(steady_tension_kPa(p, 100.0, 1.1), steady_tension_kPa(p, 100.0, 1.0));
+}
+
+TEST(Land2017, StepMatchesTheRightHandSideAndRateDependence) {
+  const ep::Land2017 m;
+  double ta0;
+  std::vector<double> y = settle(m, m.initial_state(), 1.0, 1.05, 0.0, 3000.0, &ta0);
+  // One tiny exponential step is y + dt f(y).
+  std::vector<double> z = y, f(y.size());
+  const double cai = 1e-3, lambda = 1.05, rate = -1e-3, dt = 1e-6;
+  double ta;
+  m.step(1, dt, &cai, &lambda, &rate, z.data(), &ta);
+  m.rhs(y.data(), cai, lambda, rate, f.data());
+  for (size_t k = 0; k < y.size(); ++k)
+    EXPECT_NEAR((z[k] - y[k]) / dt, f[k], 1e-6 * std::max(1.0, std::abs(f[k]))) << k;
+  // Shortening lowers tension below isometric, lengthening raises it (crossbridge distortion).
+  double shortening, lengthening;
+  settle(m, y, 1.0, 1.05, -1e-3, 20.0, &shortening); // 1 /s, about ejection's fibre rate
+  settle(m, y, 1.0, 1.05, +1e-3, 20.0, &lengthening);
+  std::printf("Land 2017 at 1 uM: isometric %.2f, shortening %.2f, lengthening %.2f kPa\n", ta0,
+              shortening, lengthening);
+  EXPECT_LT(shortening, 0.95 * ta0);
+  EXPECT_GT(lengthening, 1.05 * ta0);
+}
+
+TEST(Land2017, IsometricTwitchFollowsTheCalciumTransient) {
+  // Calcium of the Rice et al. 2008 test transient (diastolic 0.09 uM, peak 1.45 uM, time
+  // constants 20 and 110 ms, as in the model's published test protocol).
+  ep::CellTrace beat;
+  const double t1 = 20.0, t2 = 110.0, t_peak = std::log(t2 / t1) * t1 * t2 / (t2 - t1);
+  const double norm = std::exp(-t_peak / t2) - std::exp(-t_peak / t1);
+  for (int k = 0; k <= 10000; ++k) {
+    const double t = 0.1 * k, s = std::max(t - 5.0, 0.0);
+    const double ca = 0.09 + (1.45 - 0.09) * (std::exp(-s / t2) - std::exp(-s / t1)) / norm;
+    beat.t_ms.push_back(t), beat.v_mV.push_back(0), beat.cai_mM.push_back(1e-3 * ca);
+  }
+  const ep::Land2017 m;
+  const ep::TwitchTrace tw = ep::isometric_twitch(m, beat, 1.0, 3);
+  const size_t ca_peak =
+      std::max_element(beat.cai_mM.begin(), beat.cai_mM.end()) - beat.cai_mM.begin();
+  std::printf("Land 2017 twitch: peak %.1f kPa at %.0f ms (calcium peak at %.0f ms)\n", tw.peak_kPa,
+              tw.time_to_peak_ms, beat.t_ms[ca_peak]);
+  EXPECT_GT(tw.time_to_peak_ms, beat.t_ms[ca_peak]); // tension lags calcium
+  EXPECT_GT(tw.peak_kPa, 10.0);
+  EXPECT_LT(tw.peak_kPa, steady_tension_kPa(m.params(), 1.45, 1.0)); // below the steady value
+  EXPECT_LT(tw.tension_kPa.back(), 0.05 * tw.peak_kPa);              // relaxed by 1 s
+  EXPECT_THROW(ep::make_tension_model("rice"), Error);
+}
