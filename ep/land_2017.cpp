@@ -1,7 +1,5 @@
 #include "ep/land_2017.hpp"
 
-#include "core/error.hpp"
-
 #include <algorithm>
 #include <cmath>
 
@@ -78,15 +76,6 @@ void Land2017::step(int n, double dt, const double* cai, const double* stretch, 
     }
     tension[i] = tension_kPa(y, stretch[i]);
   }
-}
-
-std::vector<std::string> tension_model_ids() {
-  return {"land2017"};
-}
-
-std::unique_ptr<TensionModel> make_tension_model(const std::string& id) {
-  if (id == "land2017") return std::make_unique<Land2017>();
-  throw Error("unknown tension model '" + id + "' (known: land2017)");
 }
 
 } // namespace beatfield::ep

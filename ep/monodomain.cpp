@@ -61,7 +61,12 @@ MonodomainSolver::MonodomainSolver(const TetMesh& mesh, const CellTensor& sigma,
         throw Error("monodomain: node " + std::to_string(i) + " belongs to two ionic regions");
       owner[i] = 1;
     }
-    const std::vector<double> y0 = r.model->initial_state();
+    const std::vector<double> y0 =
+        spec.initial_state.empty() ? r.model->initial_state() : spec.initial_state;
+    if (static_cast<int>(y0.size()) != r.model->num_states())
+      throw Error("monodomain: initial state of " + r.model->id() + " has " +
+                  std::to_string(y0.size()) + " values for " +
+                  std::to_string(r.model->num_states()) + " states");
     r.states.resize(static_cast<size_t>(nr) * y0.size());
     for (size_t k = 0; k < y0.size(); ++k) std::fill_n(r.states.begin() + k * nr, nr, y0[k]);
     for (int i : r.nodes) v_(i) = y0[0], peak_(i) = y0[0];
@@ -148,8 +153,9 @@ void MonodomainSolver::step() {
       throw Error("monodomain: non-finite potential at node " + std::to_string(i) +
                   ", t = " + std::to_string(t_ms_) + " ms (time step too large?)");
     if (std::isnan(activation_(i))) {
-      if (v_old(i) < 0 && v(i) >= 0)
-        activation_(i) = t_ms_ + cfg_.dt_ms * (-v_old(i)) / (v(i) - v_old(i));
+      const double up = cfg_.activation_threshold_mV;
+      if (v_old(i) < up && v(i) >= up)
+        activation_(i) = t_ms_ + cfg_.dt_ms * (up - v_old(i)) / (v(i) - v_old(i));
     } else if (std::isnan(repolarisation_(i))) {
       peak_(i) = std::max(peak_(i), v(i));
       const double level = peak_(i) - 0.9 * (peak_(i) - rest_(i));

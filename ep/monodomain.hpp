@@ -20,15 +20,18 @@ struct MonodomainSettings {
   bool lumped_mass = false;
   double chi_per_mm = 140; // surface-to-volume ratio
   double cm_uF_per_cm2 = 1;
+  double activation_threshold_mV = 0; // upward crossing that counts as activation (Niederer 2011)
   LinearSolverOptions solver{"cg", 1e-6, 10000};
 };
 
 // Cells of one ionic model on a set of mesh nodes, with optional per-node conductance factors
-// (heterogeneity maps): scalings[name][k] applies to nodes[k].
+// (heterogeneity maps): scalings[name][k] applies to nodes[k]; and the state every cell starts
+// from (a paced limit-cycle state; empty: the model's initial state).
 struct IonicRegion {
   const IonicModel* model = nullptr;
   std::vector<int> nodes; // empty: every node (a single region)
   std::map<std::string, std::vector<double>> scalings;
+  std::vector<double> initial_state;
 };
 
 // chi Cm dV/dt = div(sigma grad V) - chi I_ion + I_stim on a P1 tet mesh with no-flux boundaries
@@ -42,7 +45,8 @@ public:
                    std::vector<IonicRegion> regions, MonodomainSettings settings);
   MonodomainSolver(const TetMesh& mesh, const CellTensor& sigma_S_per_m, const IonicModel& model,
                    MonodomainSettings settings)
-      : MonodomainSolver(mesh, sigma_S_per_m, {IonicRegion{&model, {}, {}}}, std::move(settings)) {}
+      : MonodomainSolver(mesh, sigma_S_per_m, {IonicRegion{&model, {}, {}, {}}},
+                         std::move(settings)) {}
   void add_stimulus(const Stimulus& s);
   void step(); // advance by dt
   void advance_to(double t_ms);
@@ -52,7 +56,8 @@ public:
   const Eigen::VectorXd& potential_mV() const { return v_; }
   // Cytosolic calcium (mM), or zeros for models without calcium.
   Eigen::VectorXd calcium_mM() const;
-  // First upward crossing of 0 mV per node (ms, linearly interpolated); NaN until activated.
+  // First upward crossing of the activation threshold per node (ms, linearly interpolated); NaN
+  // until activated.
   const Eigen::VectorXd& activation_ms() const { return activation_; }
   // APD90 per node (ms): from activation to the first fall below 90% repolarisation between the
   // resting potential (the model's initial V) and the peak since activation; NaN until then.

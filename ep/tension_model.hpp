@@ -28,7 +28,7 @@ public:
                    double* dydt) const = 0;
 };
 
-// Model ids: land2017. Throws Error listing them for an unknown id.
+// Model ids: land2017, rice2008. Throws Error listing them for an unknown id.
 std::unique_ptr<TensionModel> make_tension_model(const std::string& id);
 std::vector<std::string> tension_model_ids();
 

@@ -5,6 +5,7 @@
 #include "ecg/forward_solver.hpp"
 #include "ep/ionic_model.hpp"
 #include "ep/monodomain.hpp"
+#include "ep/tension_model.hpp"
 #include "mechanics/land_benchmark.hpp"
 #include "mechanics/solid_solver.hpp"
 #include "studies/command_options.hpp"
@@ -18,6 +19,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <omp.h>
 
 namespace beatfield {
@@ -70,27 +72,48 @@ void bench_core(int n, int order, RunFolder& run) {
   }
 }
 
-// Ionic kernel throughput: node-steps per second on one thread and on all threads.
-void bench_ionic(RunFolder& run) {
-  const int n = 100000, steps = 50;
-  const double dt = 0.01;
-  for (const auto& id : ep::ionic_model_ids()) {
-    const auto model = ep::make_ionic_model(id);
-    const std::vector<double> y0 = model->initial_state();
-    for (const int threads : {1, omp_get_max_threads()}) {
-      omp_set_num_threads(threads);
-      std::vector<double> states(static_cast<size_t>(n) * y0.size()), i_ion(n), stim(n, 0.0);
-      for (size_t k = 0; k < y0.size(); ++k) std::fill_n(states.begin() + k * n, n, y0[k]);
-      const auto t0 = std::chrono::steady_clock::now();
-      for (int s = 0; s < steps; ++s) model->step(n, dt, states.data(), stim.data(), i_ion.data());
-      const double rate = static_cast<double>(n) * steps / seconds_since(t0);
-      std::printf("  %-12s %d thread(s): %.3g node-steps/s (%.3g per thread)\n", id.c_str(),
-                  threads, rate, rate / threads);
-      run.set_metric("ionic_" + id + "_threads" + std::to_string(threads) + "_node_steps_per_s",
-                     rate);
-    }
+// Node-steps per second of `kernel` (n cells, `steps` calls from states y0) on one thread and on
+// all threads, printed and stored as <tag>_<id>_threads<T>_node_steps_per_s.
+void bench_kernel(RunFolder& run, const std::string& tag, const std::string& id,
+                  const std::vector<double>& y0, int n,
+                  const std::function<void(std::vector<double>&)>& kernel) {
+  const int steps = 50;
+  for (const int threads : {1, omp_get_max_threads()}) {
+    omp_set_num_threads(threads);
+    std::vector<double> states(static_cast<size_t>(n) * y0.size());
+    for (size_t k = 0; k < y0.size(); ++k) std::fill_n(states.begin() + k * n, n, y0[k]);
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int s = 0; s < steps; ++s) kernel(states);
+    const double rate = static_cast<double>(n) * steps / seconds_since(t0);
+    std::printf("  %-12s %d thread(s): %.3g node-steps/s (%.3g per thread)\n", id.c_str(), threads,
+                rate, rate / threads);
+    run.set_metric(tag + "_" + id + "_threads" + std::to_string(threads) + "_node_steps_per_s",
+                   rate);
   }
   omp_set_num_threads(omp_get_max_threads());
+}
+
+// Ionic kernels at dt 0.01 ms from rest; tension kernels at dt 0.05 ms with calcium, stretch and
+// stretch rate spread over a twitch's range.
+void bench_cell_models(RunFolder& run) {
+  const int n = 100000;
+  std::vector<double> i_ion(n), stim(n, 0.0), cai(n), stretch(n), rate(n), tension(n);
+  for (const auto& id : ep::ionic_model_ids()) {
+    const auto model = ep::make_ionic_model(id);
+    bench_kernel(run, "ionic", id, model->initial_state(), n, [&](std::vector<double>& y) {
+      model->step(n, 0.01, y.data(), stim.data(), i_ion.data());
+    });
+  }
+  for (int i = 0; i < n; ++i) {
+    const double u = static_cast<double>(i) / n;
+    cai[i] = 1e-4 + 1e-3 * u, stretch[i] = 0.9 + 0.2 * u, rate[i] = 1e-3 * (u - 0.5);
+  }
+  for (const auto& id : ep::tension_model_ids()) {
+    const auto model = ep::make_tension_model(id);
+    bench_kernel(run, "tension", id, model->initial_state(), n, [&](std::vector<double>& y) {
+      model->step(n, 0.05, cai.data(), stretch.data(), rate.data(), y.data(), tension.data());
+    });
+  }
 }
 
 // Forward-solver cost on a three-shell sphere conductor: assembly + factorisation once, then one
@@ -235,7 +258,7 @@ void register_bench_command(CLI::App& app) {
     RunFolder run("bench-ep", ep_opts->out, command_line());
     run.set_config(cfg);
     std::printf("beatfield bench ep: %d OpenMP threads\n", omp_get_max_threads());
-    bench_ionic(run);
+    bench_cell_models(run);
     const double dx = *niederer ? 0.25 : 0.5, dt = *niederer ? 0.01 : 0.05,
                  end = *niederer ? 100.0 : 20.0;
     const NiedererResult r = run_niederer(dx, dt, cfg, run, ep_opts->quiet, end);

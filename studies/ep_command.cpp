@@ -54,7 +54,8 @@ void register_ep_command(CLI::App& app) {
     RunFolder run("tune-cv", t->opts.out, command_line());
     run.set_config(cfg);
     bool cached = false;
-    const ep::CvCalibration c = calibrated_conductivities(cfg, t->dx_mm, &cached);
+    const ep::CvCalibration c =
+        calibrated_conductivities(cfg, cfg.get_string("ep.model"), t->dx_mm, &cached);
     run.set_metric("sigma_along_S_per_m", c.sigma_along_S_per_m);
     run.set_metric("sigma_across_S_per_m", c.sigma_across_S_per_m);
     run.set_metric("cv_along_mm_per_s", c.cv_along_mm_per_ms * 1e3);
@@ -85,8 +86,9 @@ void register_ep_command(CLI::App& app) {
       ->capture_default_str();
   pace->add_option("--integrator", pa->integrator, "cvode or rush-larsen")->capture_default_str();
   pace->add_option("--dt", pa->dt_ms, "rush-larsen time step in ms")->capture_default_str();
-  pace->add_option("--tension", pa->tension,
-                   "also drive this tension model (land2017) with the limit-cycle calcium");
+  pace->add_option(
+      "--tension", pa->tension,
+      "also drive this tension model (land2017, rice2008) with the limit-cycle calcium");
   pace->add_option("--stretch", pa->stretch, "fibre stretch of the isometric twitch")
       ->capture_default_str();
   pa->opts.add_to(*pace, false);

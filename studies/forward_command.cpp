@@ -109,7 +109,11 @@ void forward_on_model(const std::filesystem::path& dir, const std::filesystem::p
   const VmSeries vm = read_vm(vm_file, model.ep.num_points());
   const double sigma_m[2] = {cfg.get_double("forward.monodomain_along_S_per_m"),
                              cfg.get_double("forward.monodomain_across_S_per_m")};
-  const TorsoForward forward(model, cfg, bidomain_from_monodomain(sigma_m[0], sigma_m[1]));
+  const double atrial[2] = {cfg.get_double("forward.atrial_monodomain_along_S_per_m"),
+                            cfg.get_double("forward.atrial_monodomain_across_S_per_m")};
+  const TorsoForward forward(model, cfg, bidomain_from_monodomain(sigma_m[0], sigma_m[1]),
+                             bidomain_from_monodomain(atrial[0] > 0 ? atrial[0] : sigma_m[0],
+                                                      atrial[1] > 0 ? atrial[1] : sigma_m[1]));
   io::XdmfWriter bspm(run.file("bspm.xdmf"), forward.body_surface().points,
                       forward.body_surface().triangles, forward.body_surface().labels, false);
   ecg::EcgRecord leads;

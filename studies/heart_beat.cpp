@@ -91,15 +91,27 @@ void run_heart_beat(const Config& cfg, RunFolder& run, bool quiet) {
   const double av = cfg.get_double("beat.av_delay_ms");
   WholeHeartEp heart(model, cfg);
   ep::MonodomainSolver& solver = heart.solver();
-  const ep::CvCalibration& cv = heart.calibration();
-  run.add_stage_time("cv_calibration", heart.calibration_seconds());
+  const ep::CvCalibration &cv = heart.calibration(), &atrial_cv = heart.atrial_calibration();
+  run.add_stage_time("ep_preparation", heart.preparation_seconds());
   say("EP mesh " + std::to_string(ep.num_points()) + " nodes, mean edge " +
       std::to_string(heart.mean_edge_mm()) + " mm; monodomain sigma " +
       std::to_string(cv.sigma_along_S_per_m) + " / " + std::to_string(cv.sigma_across_S_per_m) +
-      " S/m" + (heart.calibration_cached() ? " (cached)" : ""));
+      " S/m (atria " + std::to_string(atrial_cv.sigma_along_S_per_m) + " / " +
+      std::to_string(atrial_cv.sigma_across_S_per_m) + ")" +
+      (heart.calibration_cached() ? " (cached)" : "") + "; cells paced " +
+      std::to_string(heart.prepace_beats()) + " beats");
+  for (const auto& [id, factor] : heart.apex_gks_factors())
+    run.set_metric("apex_gks_factor_" + id, factor);
+  run.set_metric("prepace_beats", heart.prepace_beats());
+  run.set_metric("prepace_converged", heart.unconverged_models().empty());
+  for (const std::string& id : heart.unconverged_models())
+    say("warning: " + id + " did not reach its limit cycle in ep.prepace_max_beats = " +
+        std::to_string(cfg.get_int("ep.prepace_max_beats")) +
+        " beats; it starts from the last one");
 
   const TorsoForward forward(
-      model, cfg, bidomain_from_monodomain(cv.sigma_along_S_per_m, cv.sigma_across_S_per_m));
+      model, cfg, bidomain_from_monodomain(cv.sigma_along_S_per_m, cv.sigma_across_S_per_m),
+      bidomain_from_monodomain(atrial_cv.sigma_along_S_per_m, atrial_cv.sigma_across_S_per_m));
   run.add_stage_time("forward_setup", forward.setup_seconds());
   io::XdmfWriter bspm(run.file("bspm.xdmf"), forward.body_surface().points,
                       forward.body_surface().triangles, forward.body_surface().labels, false);
@@ -180,6 +192,8 @@ void run_heart_beat(const Config& cfg, RunFolder& run, bool quiet) {
                    {"ep_seconds", ep_s},
                    {"sigma_m_along_S_per_m", cv.sigma_along_S_per_m},
                    {"sigma_m_across_S_per_m", cv.sigma_across_S_per_m},
+                   {"sigma_m_atrial_along_S_per_m", atrial_cv.sigma_along_S_per_m},
+                   {"sigma_m_atrial_across_S_per_m", atrial_cv.sigma_across_S_per_m},
                    {"forward_setup_seconds", forward.setup_seconds()},
                    {"forward_ms_per_frame", 1e3 * fwd_s / frames},
                    {"frames", frames},

@@ -36,8 +36,25 @@ const Schema& study_schema() {
     s.add(number_setting("diffusion.initial_radius_mm", 1.5, "mm", 0, 1000,
                          "radius of the initial sphere at the origin corner"));
     s.add(choice_setting("ep.model", "tt2006-epi", ep::ionic_model_ids(),
-                         "ionic model (tt2006-* and ord-*: the family, endo cells in the "
-                         "ventricular endo layer, epi elsewhere)"));
+                         "ventricular ionic model; for a family with cell types (tt2006-*, "
+                         "ord-*, ord-original-*) endo cells fill the ventricular endo layer and "
+                         "epi cells the rest"));
+    std::vector<std::string> atrial = ep::ionic_model_ids();
+    atrial.insert(atrial.begin(), "ventricular");
+    s.add(choice_setting("ep.atrial_model", "courtemanche", atrial,
+                         "ionic model of the atria (ventricular: the ventricles' epi cell)"));
+    s.add(number_setting("ep.apex_apd_shortening", 0.17, "", 0, 0.9,
+                         "APD90 shortening at the apex against the base, by a gKs factor linear "
+                         "in the apico-basal coordinate (0: none)"));
+    s.add(integer_setting("ep.prepace_max_beats", 500, 0, 100000,
+                          "single-cell pacing to the limit cycle at beat.cycle_length_ms before "
+                          "the tissue starts (0: the models' published initial states)"));
+    s.add(number_setting("ep.prepace_tolerance", 1e-4, "", 1e-12, 1,
+                         "limit cycle reached when no state changes by more than this (relative) "
+                         "from one beat to the next"));
+    s.add(number_setting("ep.activation_threshold_mV", -20.0, "mV", -80, 40,
+                         "whole-heart activation time: first upward crossing of this potential "
+                         "(atrial cells in tissue overshoot 0 mV by a few mV only)"));
     s.add(number_setting("ep.dt_ms", 0.02, "ms", 1e-4, 1, "monodomain time step"));
     s.add(number_setting("ep.theta", 0.5, "", 0.5, 1,
                          "diffusion time scheme: 0.5 Crank-Nicolson, 1 backward Euler"));
@@ -82,6 +99,11 @@ const Schema& study_schema() {
                          "benchmark's ratios"));
     s.add(number_setting("forward.monodomain_across_S_per_m", 0.0176, "S/m", 1e-6, 100,
                          "forward --model: the same across fibres"));
+    s.add(number_setting("forward.atrial_monodomain_along_S_per_m", 0.0, "S/m", 0, 100,
+                         "forward --model: atrial monodomain conductivity along fibres (0: the "
+                         "ventricular value)"));
+    s.add(number_setting("forward.atrial_monodomain_across_S_per_m", 0.0, "S/m", 0, 100,
+                         "forward --model: the same across fibres (0: the ventricular value)"));
     s.add(choice_setting("model.preset", "default", {"coarse", "default", "fine"},
                          "built-in heart-in-torso resolution (coarse: tests and CI)"));
     s.add(number_setting("model.heart_mm", 0.0, "mm", 0, 50,

@@ -45,7 +45,8 @@ BidomainConductivity bidomain_from_monodomain(double m_along, double m_across) {
 }
 
 TorsoForward::TorsoForward(const data::HeartModel& model, const Config& config,
-                           const BidomainConductivity& sigma)
+                           const BidomainConductivity& ventricles,
+                           const std::optional<BidomainConductivity>& atria)
     : model_(model) {
   const auto start = std::chrono::steady_clock::now();
   const TetMesh& m = model.conductor;
@@ -54,6 +55,8 @@ TorsoForward::TorsoForward(const data::HeartModel& model, const Config& config,
   for (int c = 0; c < m.num_cells(); ++c) {
     const int label = m.labels[c];
     if (data::is_myocardium(label)) {
+      const bool atrial = label == data::kLaMyocardium || label == data::kRaMyocardium;
+      const BidomainConductivity& sigma = atrial && atria ? *atria : ventricles;
       const Eigen::Matrix3d q = cell_frame(m, c);
       intra[c] = tensor(q, sigma.intra_along, sigma.intra_across);
       bulk[c] = intra[c] + tensor(q, sigma.extra_along, sigma.extra_across);

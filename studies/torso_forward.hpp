@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 
 namespace beatfield {
 
@@ -25,8 +26,10 @@ BidomainConductivity bidomain_from_monodomain(double sigma_m_along, double sigma
 // body-surface node referenced to Wilson's central terminal.
 class TorsoForward {
 public:
+  // `atria` (the atrial myocardium's values) defaults to `ventricles`.
   TorsoForward(const data::HeartModel& model, const Config& config,
-               const BidomainConductivity& myocardium);
+               const BidomainConductivity& ventricles,
+               const std::optional<BidomainConductivity>& atria = std::nullopt);
   struct Frame {
     Eigen::Matrix<double, 9, 1> electrodes_mV; // RA, LA, LL, V1-V6
     Eigen::VectorXd bspm_mV;                   // body-surface nodes, referenced to the WCT

@@ -5,8 +5,10 @@
 #include "ep/tissue_conductivity.hpp"
 #include "studies/cv_cache.hpp"
 #include "studies/ep_settings.hpp"
+#include "studies/paced_cells.hpp"
 
 #include <chrono>
+#include <map>
 
 namespace beatfield {
 namespace {
@@ -53,35 +55,80 @@ Eigen::Vector3d centroid_of_chamber(const TetMesh& ep, int chamber) {
   return c / std::max(n, 1);
 }
 
+// Member of a cell-type family: ("tt2006-epi", "endo") -> "tt2006-endo"; an id without an
+// -endo/-m/-epi suffix stands for itself.
+std::string family_member(const std::string& id, const std::string& type) {
+  for (const std::string suffix : {"-endo", "-epi", "-m"})
+    if (id.size() > suffix.size() &&
+        id.compare(id.size() - suffix.size(), suffix.size(), suffix) == 0)
+      return id.substr(0, id.size() - suffix.size()) + "-" + type;
+  return id;
+}
+
+bool is_atrial(int chamber) {
+  return chamber == data::kLaMyocardium || chamber == data::kRaMyocardium;
+}
+
 } // namespace
 
 WholeHeartEp::WholeHeartEp(const data::HeartModel& model, const Config& cfg) {
   const TetMesh& ep = model.ep;
   dx_ = average_edge_mm(ep);
   const auto start = std::chrono::steady_clock::now();
-  cv_ = calibrated_conductivities(cfg, dx_, &cached_);
-  calibration_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const ep::CvCalibration& cv = cv_;
-  const double dx = dx_;
-  // Cell models: ventricular endo layer and epi; the atria use the epi cell until an atrial
-  // model exists.
-  const std::string id = cfg.get_string("ep.model");
-  const bool tt = id.rfind("tt2006", 0) == 0;
-  epi_ = ep::make_ionic_model(tt ? "tt2006-epi" : id);
-  endo_ = ep::make_ionic_model(tt ? "tt2006-endo" : id);
-  ep::IonicRegion endo{endo_.get(), {}, {}}, epi{epi_.get(), {}, {}};
-  for (int i = 0; i < ep.num_points(); ++i)
-    (ep.point_data.at("endo_layer")(0, i) > 0.5 ? endo : epi).nodes.push_back(i);
+  const std::string ventricular = cfg.get_string("ep.model"),
+                    atrial_setting = cfg.get_string("ep.atrial_model");
+  const std::string epi_id = family_member(ventricular, "epi"),
+                    atrial_id = atrial_setting == "ventricular" ? epi_id : atrial_setting;
+  cv_ = calibrated_conductivities(cfg, epi_id, dx_, &cached_);
+  atrial_cv_ = atrial_id == epi_id ? cv_ : calibrated_conductivities(cfg, atrial_id, dx_);
+
+  // One region per cell model: endo cells in the ventricular endo layer, epi in the rest of the
+  // ventricles, the atrial model in the atria; each starts from its paced limit cycle.
+  const auto& chamber = ep.point_data.at("chamber");
+  const auto& endo_layer = ep.point_data.at("endo_layer");
+  const auto& apicobasal = ep.point_data.at("apicobasal");
+  std::map<std::string, ep::IonicRegion> by_model;
+  for (int i = 0; i < ep.num_points(); ++i) {
+    const std::string id = is_atrial(static_cast<int>(chamber(0, i))) ? atrial_id
+                           : endo_layer(0, i) > 0.5 ? family_member(ventricular, "endo")
+                                                    : epi_id;
+    by_model[id].nodes.push_back(i);
+  }
   std::vector<ep::IonicRegion> regions;
-  for (auto* r : {&endo, &epi})
-    if (!r->nodes.empty()) regions.push_back(*r);
-  const CellTensor sigma_m = ep::fibre_conductivity(
-      ep, {}, {cv.sigma_along_S_per_m, cv.sigma_across_S_per_m, cv.sigma_across_S_per_m});
-  solver_ = std::make_unique<ep::MonodomainSolver>(ep, sigma_m, regions, monodomain_settings(cfg));
+  const double shortening = cfg.get_double("ep.apex_apd_shortening");
+  for (auto& [id, region] : by_model) {
+    models_.push_back(ep::make_ionic_model(id));
+    region.model = models_.back().get();
+    const PacedCell paced = paced_cell(cfg, id);
+    region.initial_state = paced.state;
+    prepace_beats_ = std::max(prepace_beats_, paced.beats);
+    if (!paced.converged && paced.beats > 0) unconverged_.push_back(id);
+    // gKs grows linearly from the base (apico-basal 1; atria lie there too) to the apex (0).
+    if (shortening > 0 && (id != atrial_id || atrial_setting == "ventricular")) {
+      const double apex = apex_gks_factor(cfg, id);
+      auto& f = region.scalings["gKs"];
+      for (int i : region.nodes) f.push_back(1 + (apex - 1) * (1 - apicobasal(0, i)));
+      apex_gks_.emplace_back(id, apex);
+    }
+    regions.push_back(std::move(region));
+  }
+  preparation_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  auto orthotropic = [](const ep::CvCalibration& c) {
+    return ep::OrthotropicConductivity{c.sigma_along_S_per_m, c.sigma_across_S_per_m,
+                                       c.sigma_across_S_per_m};
+  };
+  const CellTensor sigma_m =
+      ep::fibre_conductivity(ep,
+                             {{data::kLaMyocardium, orthotropic(atrial_cv_)},
+                              {data::kRaMyocardium, orthotropic(atrial_cv_)}},
+                             orthotropic(cv_));
+  ep::MonodomainSettings settings = monodomain_settings(cfg);
+  settings.activation_threshold_mV = cfg.get_double("ep.activation_threshold_mV");
+  solver_ = std::make_unique<ep::MonodomainSolver>(ep, sigma_m, regions, settings);
   ep::MonodomainSolver& solver = *solver_;
 
   const double av = cfg.get_double("beat.av_delay_ms");
-  const double radius = std::max(4.0, 1.5 * dx),
+  const double radius = std::max(4.0, 1.5 * dx_),
                strength = cfg.get_double("beat.stimulus_uA_per_cm3");
   auto sphere = [&](const Eigen::Vector3d& c, double t0) {
     ep::Stimulus s;

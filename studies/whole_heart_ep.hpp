@@ -5,31 +5,45 @@
 #include "ep/monodomain.hpp"
 
 #include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace beatfield {
 
-// Whole-heart monodomain on a model's EP mesh from the [ep] and [beat] settings: ten Tusscher
-// endo cells in the ventricular endo layer and epi cells elsewhere (the atria too, until an
-// atrial model exists), conductivities calibrated for the mesh's mean edge and the time step
-// (cached), and the activation protocol: sinus node at the superior right atrium (the caval
-// junction) at t = 0; after the AV delay, timed endocardial root sites after Durrer et al. 1970
-// (LV septum, LV anterior and posterior paraseptal walls +5 ms, RV free wall +10 ms), repeated
-// every beat.cycle_length_ms for beat.beats beats.
+// Whole-heart monodomain on a model's EP mesh from the [ep] and [beat] settings: the ventricular
+// family's endo cells in the endo layer and epi cells in the rest of the ventricles with an
+// apico-basal gKs gradient (ep.apex_apd_shortening), the atrial model in the atria, every cell
+// starting from its paced limit cycle; conductivities calibrated per model for the mesh's mean
+// edge and the time step (cached); and the activation protocol: sinus node at the superior right
+// atrium (the caval junction) at t = 0; after the AV delay, timed endocardial root sites after
+// Durrer et al. 1970 (LV septum, LV anterior and posterior paraseptal walls +5 ms, RV free wall +10
+// ms), repeated every beat.cycle_length_ms for beat.beats beats.
 class WholeHeartEp {
 public:
   WholeHeartEp(const data::HeartModel& model, const Config& config);
   ep::MonodomainSolver& solver() { return *solver_; }
-  const ep::CvCalibration& calibration() const { return cv_; }
+  const ep::CvCalibration& calibration() const { return cv_; } // ventricles
+  const ep::CvCalibration& atrial_calibration() const { return atrial_cv_; }
   bool calibration_cached() const { return cached_; }
-  double calibration_seconds() const { return calibration_s_; }
+  // Seconds spent calibrating and pacing cells (near zero when cached).
+  double preparation_seconds() const { return preparation_s_; }
   double mean_edge_mm() const { return dx_; }
+  int prepace_beats() const { return prepace_beats_; } // most beats any cell model needed
+  // Cell models that did not reach their limit cycle within ep.prepace_max_beats.
+  const std::vector<std::string>& unconverged_models() const { return unconverged_; }
+  // gKs factor at the apex per ventricular cell model.
+  const std::vector<std::pair<std::string, double>>& apex_gks_factors() const { return apex_gks_; }
 
 private:
-  std::unique_ptr<ep::IonicModel> endo_, epi_;
+  std::vector<std::unique_ptr<ep::IonicModel>> models_;
   std::unique_ptr<ep::MonodomainSolver> solver_;
-  ep::CvCalibration cv_;
+  ep::CvCalibration cv_, atrial_cv_;
+  std::vector<std::pair<std::string, double>> apex_gks_;
+  std::vector<std::string> unconverged_;
   bool cached_ = false;
-  double calibration_s_ = 0, dx_ = 0;
+  int prepace_beats_ = 0;
+  double preparation_s_ = 0, dx_ = 0;
 };
 
 } // namespace beatfield

@@ -310,7 +310,11 @@ TEST(Cli, BeatOnTheCoarseModelGivesAPhysiologicalQrs) {
   const std::string sigma = " --set forward.monodomain_along_S_per_m=" +
                             std::to_string(m["sigma_m_along_S_per_m"].get<double>()) +
                             " --set forward.monodomain_across_S_per_m=" +
-                            std::to_string(m["sigma_m_across_S_per_m"].get<double>());
+                            std::to_string(m["sigma_m_across_S_per_m"].get<double>()) +
+                            " --set forward.atrial_monodomain_along_S_per_m=" +
+                            std::to_string(m["sigma_m_atrial_along_S_per_m"].get<double>()) +
+                            " --set forward.atrial_monodomain_across_S_per_m=" +
+                            std::to_string(m["sigma_m_atrial_across_S_per_m"].get<double>());
   ASSERT_EQ(run("forward --quiet --model " + model_dir + " --vm " + (out / "vm.xdmf").string() +
                     sigma + " --out " + (dir / "fwd").string(),
                 dir / "fwd.txt"),

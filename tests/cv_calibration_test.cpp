@@ -43,7 +43,8 @@ TEST(CvCalibration, TargetsAreMetAndHoldInAnAnisotropicSlab) {
   const Config cfg = Config::resolve(
       study_schema(), "", {"ep.dt_ms=0.05", "ep.cache_dir=" + test::temp_dir("cache").string()});
   bool cached = true;
-  const ep::CvCalibration c = calibrated_conductivities(cfg, 0.5, &cached);
+  const ep::CvCalibration c =
+      calibrated_conductivities(cfg, cfg.get_string("ep.model"), 0.5, &cached);
   EXPECT_FALSE(cached);
   EXPECT_NEAR(c.cv_along_mm_per_ms, 0.8, 0.02 * 0.8);
   EXPECT_NEAR(c.cv_across_mm_per_ms, 0.55, 0.02 * 0.55);
@@ -60,7 +61,8 @@ TEST(CvCalibration, TargetsAreMetAndHoldInAnAnisotropicSlab) {
   std::swap(swapped.sigma_along_S_per_m, swapped.sigma_across_S_per_m);
   EXPECT_NEAR(slab_cv(*model, swapped, 0, 0.5, s), 0.55, 0.03 * 0.55);
   // Second call: from the cache, identical.
-  const ep::CvCalibration again = calibrated_conductivities(cfg, 0.5, &cached);
+  const ep::CvCalibration again =
+      calibrated_conductivities(cfg, cfg.get_string("ep.model"), 0.5, &cached);
   EXPECT_TRUE(cached);
   EXPECT_EQ(again.sigma_along_S_per_m, c.sigma_along_S_per_m);
 }

@@ -2,6 +2,7 @@
 #include "ep/isometric_twitch.hpp"
 #include "ep/land_2017.hpp"
 #include "ep/single_cell.hpp"
+#include "test_helpers.hpp"
 
 #include <cmath>
 #include <gtest/gtest.h>
@@ -106,16 +107,7 @@ TEST(Land2017, StepMatchesTheRightHandSideAndRateDependence) {
 }
 
 TEST(Land2017, IsometricTwitchFollowsTheCalciumTransient) {
-  // Calcium of the Rice et al. 2008 test transient (diastolic 0.09 uM, peak 1.45 uM, time
-  // constants 20 and 110 ms, as in the model's published test protocol).
-  ep::CellTrace beat;
-  const double t1 = 20.0, t2 = 110.0, t_peak = std::log(t2 / t1) * t1 * t2 / (t2 - t1);
-  const double norm = std::exp(-t_peak / t2) - std::exp(-t_peak / t1);
-  for (int k = 0; k <= 10000; ++k) {
-    const double t = 0.1 * k, s = std::max(t - 5.0, 0.0);
-    const double ca = 0.09 + (1.45 - 0.09) * (std::exp(-s / t2) - std::exp(-s / t1)) / norm;
-    beat.t_ms.push_back(t), beat.v_mV.push_back(0), beat.cai_mM.push_back(1e-3 * ca);
-  }
+  const ep::CellTrace beat = test::rice_test_calcium(1.45);
   const ep::Land2017 m;
   const ep::TwitchTrace tw = ep::isometric_twitch(m, beat, 1.0, 3);
   const size_t ca_peak =

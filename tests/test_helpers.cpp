@@ -2,11 +2,24 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <gtest/gtest.h>
 #include <sstream>
 
 namespace beatfield::test {
+
+ep::CellTrace rice_test_calcium(double peak_uM) {
+  ep::CellTrace beat;
+  const double t1 = 20.0, t2 = 110.0, t_peak = std::log(t2 / t1) * t1 * t2 / (t2 - t1);
+  const double norm = std::exp(-t_peak / t2) - std::exp(-t_peak / t1);
+  for (int k = 0; k <= 10000; ++k) {
+    const double t = 0.1 * k, s = std::max(t - 5.0, 0.0);
+    const double ca = 0.09 + (peak_uM - 0.09) * (std::exp(-s / t2) - std::exp(-s / t1)) / norm;
+    beat.t_ms.push_back(t), beat.v_mV.push_back(0), beat.cai_mM.push_back(1e-3 * ca);
+  }
+  return beat;
+}
 
 std::filesystem::path temp_dir(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();

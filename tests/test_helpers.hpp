@@ -1,5 +1,6 @@
 #pragma once
 #include "core/tet_mesh.hpp"
+#include "ep/single_cell.hpp"
 
 #include <filesystem>
 #include <random>
@@ -17,6 +18,10 @@ TetMesh perturbed_box(int n, double fraction, unsigned seed);
 // Euclidean distance from x to the triangle (a, b, c), mm.
 double point_triangle_distance(const Eigen::Vector3d& x, const Eigen::Vector3d& a,
                                const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
+// Calcium of the Rice et al. 2008 test transient (their Table 3): diastolic 0.09 uM, rising 5 ms
+// into the trace with time constants 20 and 110 ms to `peak_uM`; sampled every 0.1 ms for 1 s.
+ep::CellTrace rice_test_calcium(double peak_uM);
 
 std::string read_text(const std::filesystem::path& file);
 void write_text(const std::filesystem::path& file, const std::string& text);

@@ -1,0 +1,116 @@
+// Cell preparation for tissue runs (limit-cycle states, the apico-basal gKs gradient) and the
+// whole-heart monodomain with the reference study's human cell models on the coarse model.
+#include "core/error.hpp"
+#include "data/model_labels.hpp"
+#include "ep/ionic_model.hpp"
+#include "ep/single_cell.hpp"
+#include "studies/model_cache.hpp"
+#include "studies/paced_cells.hpp"
+#include "studies/study_schema.hpp"
+#include "studies/whole_heart_ep.hpp"
+#include "test_helpers.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <gtest/gtest.h>
+
+namespace beatfield {
+namespace {
+
+Config settings(std::vector<std::string> extra) {
+  extra.push_back("ep.cache_dir=" + test::temp_dir("paced").string());
+  return Config::resolve(study_schema(), "", extra);
+}
+
+TEST(PacedCells, LimitCycleStateRepeatsAfterOneMoreBeatAndIsCached) {
+  const Config cfg = settings({"ep.dt_ms=0.05", "beat.cycle_length_ms=850"});
+  bool cached = true;
+  const PacedCell c = paced_cell(cfg, "tt2006-epi", &cached);
+  EXPECT_FALSE(cached);
+  ASSERT_TRUE(c.converged) << c.beats << " beats";
+  EXPECT_GT(c.beats, 2);
+  // One more beat, paced independently of the limit-cycle search, returns to the same state.
+  const auto model = ep::make_ionic_model("tt2006-epi");
+  ep::PacingProtocol p;
+  p.cycle_length_ms = 850;
+  const ep::CellTrace beat = ep::pace_rush_larsen(*model, p, 0.05, c.state, 100);
+  for (size_t k = 0; k < c.state.size(); ++k)
+    EXPECT_NEAR(beat.final_state[k], c.state[k], 2e-4 * std::max(std::abs(c.state[k]), 1e-6))
+        << model->state_names()[k];
+  // The paced state differs from the published one (the point of pacing): slow Na_i drift.
+  const std::vector<double> published = model->initial_state();
+  double change = 0;
+  for (size_t k = 0; k < c.state.size(); ++k)
+    change = std::max(change, std::abs(c.state[k] - published[k]) / std::abs(published[k]));
+  EXPECT_GT(change, 1e-3);
+  const PacedCell again = paced_cell(cfg, "tt2006-epi", &cached);
+  EXPECT_TRUE(cached);
+  EXPECT_EQ(again.state, c.state);
+}
+
+TEST(PacedCells, ApexGksFactorShortensApd90ByTheSetFraction) {
+  const Config cfg = settings({"ep.dt_ms=0.05", "ep.apex_apd_shortening=0.17"});
+  const double f = apex_gks_factor(cfg, "tt2006-epi");
+  EXPECT_GT(f, 1.5);
+  // Independent check: 30 beats at the factor from the limit cycle (the search paced 10).
+  const auto model = ep::make_ionic_model("tt2006-epi");
+  const auto names = model->scalable_parameters();
+  std::vector<double> factors(names.size(), 1.0);
+  factors[std::find(names.begin(), names.end(), "gKs") - names.begin()] = f;
+  ep::PacingProtocol p;
+  p.cycle_length_ms = 850, p.beats = 30;
+  const std::vector<double> y0 = paced_cell(cfg, "tt2006-epi").state;
+  const ep::CellTrace apex = ep::pace_rush_larsen(*model, p, 0.05, y0, 10, factors);
+  const ep::CellTrace base = ep::pace_rush_larsen(*model, p, 0.05, y0, 10);
+  const double t0 = p.duration_ms() - p.cycle_length_ms;
+  const double ratio = ep::action_potential_duration(apex, t0, p.duration_ms(), 0.9) /
+                       ep::action_potential_duration(base, t0, p.duration_ms(), 0.9);
+  // 1% of APD (about 3 ms): the slow drift between beat 10 and 30 plus the bisection width.
+  EXPECT_NEAR(ratio, 0.83, 0.01);
+  EXPECT_THROW(apex_gks_factor(cfg, "ms"), Error);
+}
+
+TEST(WholeHeartEp, OrdVentriclesAndCourtemancheAtriaActivateTheCoarseHeart) {
+  const Config cfg =
+      settings({"model.preset=coarse", std::string("model.cache_dir=") + BEATFIELD_TEST_CACHE,
+                "ep.model=ord-epi", "ep.atrial_model=courtemanche", "ep.dt_ms=0.05"});
+  const data::HeartModel model = cached_model(cfg, true);
+  WholeHeartEp heart(model, cfg);
+  ep::MonodomainSolver& solver = heart.solver();
+  // Each region starts at rest on its own model's limit cycle.
+  const double ord_rest = paced_cell(cfg, "ord-epi").state[0],
+               crn_rest = paced_cell(cfg, "courtemanche").state[0];
+  EXPECT_LT(ord_rest, -85);
+  EXPECT_GT(crn_rest, -84);
+  const auto& chamber = model.ep.point_data.at("chamber");
+  auto atrial = [&](int i) {
+    const int c = static_cast<int>(chamber(0, i));
+    return c == data::kLaMyocardium || c == data::kRaMyocardium;
+  };
+  for (int i = 0; i < model.ep.num_points(); ++i)
+    ASSERT_NEAR(solver.potential_mV()[i], atrial(i) ? crn_rest : ord_rest, 0.5) << "node " << i;
+  ASSERT_EQ(heart.apex_gks_factors().size(), 2u); // ord-endo and ord-epi
+  // The calibrated atrial tissue differs from the ventricular one (another cell model).
+  EXPECT_NE(heart.atrial_calibration().sigma_along_S_per_m,
+            heart.calibration().sigma_along_S_per_m);
+  solver.advance_to(240);
+  double last_atrial = 0, first_ventricular = 1e9;
+  int silent = 0;
+  for (int i = 0; i < model.ep.num_points(); ++i) {
+    const double a = solver.activation_ms()[i];
+    if (std::isnan(a)) {
+      ++silent;
+      continue;
+    }
+    if (atrial(i))
+      last_atrial = std::max(last_atrial, a);
+    else
+      first_ventricular = std::min(first_ventricular, a);
+  }
+  EXPECT_EQ(silent, 0) << "of " << model.ep.num_points() << " nodes never activated";
+  EXPECT_LT(last_atrial, 130);              // atria within ~120 ms of the sinus node
+  EXPECT_GE(first_ventricular, 120 - 1e-9); // ventricles only after the AV delay
+}
+
+} // namespace
+} // namespace beatfield
