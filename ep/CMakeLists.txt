@@ -1,5 +1,4 @@
 # Ionic models, single cells, monodomain solver, stimulation, activation maps.
 file(GLOB ep_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 beatfield_module(ep SOURCES ${ep_sources}
-  DEPS beatfield::core SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
-       SUNDIALS::sunmatrixdense_shared)
+  DEPS beatfield::core)

@@ -1,14 +1,10 @@
 #include "ep/single_cell.hpp"
 
-#include "core/error.hpp"
+#include "core/stiff_ode.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <cvode/cvode.h>
 #include <limits>
-#include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
 
 namespace beatfield::ep {
 
@@ -41,67 +37,18 @@ CellTrace pace_rush_larsen(const IonicModel& model, const PacingProtocol& p, dou
   return trace;
 }
 
-namespace {
-
-struct CvodeUser {
-  const IonicModel* model;
-  double stim;
-};
-
-int cvode_rhs(sunrealtype, N_Vector y, N_Vector ydot, void* user) {
-  auto* u = static_cast<CvodeUser*>(user);
-  u->model->rhs(N_VGetArrayPointer(y), u->stim, N_VGetArrayPointer(ydot));
-  return 0;
-}
-
-// RAII for the SUNDIALS objects of one integration.
-struct Cvode {
-  SUNContext ctx = nullptr;
-  N_Vector y = nullptr;
-  SUNMatrix A = nullptr;
-  SUNLinearSolver ls = nullptr;
-  void* mem = nullptr;
-  ~Cvode() {
-    if (mem) CVodeFree(&mem);
-    if (ls) SUNLinSolFree(ls);
-    if (A) SUNMatDestroy(A);
-    if (y) N_VDestroy(y);
-    if (ctx) SUNContext_Free(&ctx);
-  }
-};
-
-void check(int flag, const char* what) {
-  if (flag < 0)
-    throw Error(std::string("CVODE: ") + what + " failed (flag " + std::to_string(flag) + ")");
-}
-
-} // namespace
-
 CellTrace pace_cvode(const IonicModel& model, const PacingProtocol& p, double record_dt,
                      double rtol, double atol, std::vector<double> y0) {
   if (y0.empty()) y0 = model.initial_state();
-  const int n = static_cast<int>(y0.size());
-  Cvode c;
-  check(SUNContext_Create(nullptr, &c.ctx), "context");
-  c.y = N_VNew_Serial(n, c.ctx);
-  for (int k = 0; k < n; ++k) N_VGetArrayPointer(c.y)[k] = y0[k];
-  CvodeUser user{&model, 0.0};
-  c.mem = CVodeCreate(CV_BDF, c.ctx);
-  check(CVodeInit(c.mem, cvode_rhs, 0.0, c.y), "init");
-  check(CVodeSStolerances(c.mem, rtol, atol), "tolerances");
-  check(CVodeSetUserData(c.mem, &user), "user data");
-  c.A = SUNDenseMatrix(n, n, c.ctx);
-  c.ls = SUNLinSol_Dense(c.y, c.A, c.ctx);
-  check(CVodeSetLinearSolver(c.mem, c.ls, c.A), "linear solver");
-  check(CVodeSetMaxNumSteps(c.mem, 1000000), "max steps");
-  check(CVodeSetMaxStep(c.mem, 1.0), "max step");
+  double stim = 0;
+  StiffOde ode([&](double, const double* y, double* dydt) { model.rhs(y, stim, dydt); }, y0, 0.0,
+               rtol, atol, 1.0);
   CellTrace trace;
   const double end = p.duration_ms();
   double t = 0;
   auto record = [&] {
-    trace.t_ms.push_back(t), trace.v_mV.push_back(N_VGetArrayPointer(c.y)[0]);
-    if (model.calcium_index() >= 0)
-      trace.cai_mM.push_back(N_VGetArrayPointer(c.y)[model.calcium_index()]);
+    trace.t_ms.push_back(t), trace.v_mV.push_back(ode.state()[0]);
+    if (model.calcium_index() >= 0) trace.cai_mM.push_back(ode.state()[model.calcium_index()]);
   };
   record();
   // Segment boundaries: stimulus on/off edges and output times.
@@ -111,21 +58,18 @@ CellTrace pace_cvode(const IonicModel& model, const PacingProtocol& p, double re
                              b0 + p.stimulus_start_ms + p.stimulus_duration_ms,
                              b0 + p.cycle_length_ms};
     for (int e = 0; e < 3; ++e) {
-      user.stim = e == 1 ? p.stimulus_uA_per_uF : 0.0;
+      stim = e == 1 ? p.stimulus_uA_per_uF : 0.0;
       const double stop = std::min(edges[e], end);
-      check(CVodeReInit(c.mem, t, c.y), "reinit"); // restart at each discontinuity
+      ode.restart(); // at each discontinuity
       while (t < stop - 1e-12) {
         const double next_out = (std::floor(t / record_dt + 1e-9) + 1) * record_dt;
-        const double target = std::min(stop, next_out);
-        double reached;
-        check(CVodeSetStopTime(c.mem, target), "stop time");
-        check(CVode(c.mem, target, c.y, &reached, CV_NORMAL), "step");
-        t = reached;
+        ode.advance_to(std::min(stop, next_out));
+        t = ode.time();
         if (std::abs(t - next_out) < 1e-9) record();
       }
     }
   }
-  trace.final_state.assign(N_VGetArrayPointer(c.y), N_VGetArrayPointer(c.y) + n);
+  trace.final_state.assign(ode.state(), ode.state() + ode.size());
   return trace;
 }
 

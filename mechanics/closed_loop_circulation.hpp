@@ -1,0 +1,76 @@
+#pragma once
+#include <array>
+#include <vector>
+
+namespace beatfield::mechanics {
+
+// Time-varying elastance of a heart chamber: E(t) = passive + active * e(t), with e a raised
+// cosine rising over the contraction and falling over the relaxation (Regazzoni et al. 2022,
+// J Comput Phys 457:111083, Eq. 1). Times as fractions of the heart period.
+struct ElastanceChamber {
+  double active_mmHg_per_mL, passive_mmHg_per_mL, rest_volume_mL;
+  double contraction_start, contraction_duration, relaxation_duration;
+  double activation(double t_ms, double period_ms) const; // e(t) in [0, 1]
+  double pressure_mmHg(double volume_mL, double t_ms, double period_ms) const;
+};
+
+// One Windkessel compartment: resistance, compliance, inertance (mmHg s/mL, mL/mmHg,
+// mmHg s^2/mL as tabulated; converted to ms internally).
+struct Compartment {
+  double resistance, compliance, inertance;
+};
+
+// Parameters of Regazzoni et al. 2022 (their Table 3, the values of the authors' public
+// circulation_closed_loop code).
+struct CirculationParams {
+  double period_ms = 850;
+  ElastanceChamber la{0.07, 0.09, 4, 0.80, 0.17, 0.17}, lv{2.75, 0.08, 5, 0.0, 0.34, 0.17},
+      ra{0.06, 0.07, 4, 0.80, 0.17, 0.17}, rv{0.45, 0.05, 10, 0.0, 0.34, 0.17};
+  double valve_open = 0.0075, valve_closed = 75006.2; // mmHg s/mL
+  Compartment sys_ar{0.9, 1.2, 5e-3}, sys_ven{0.26, 60, 5e-4}, pul_ar{0.05, 4, 5e-4},
+      pul_ven{0.03, 16, 5e-4};
+};
+
+// Closed-loop lumped circulation: four chambers, systemic and pulmonary arteries and veins as
+// RLC compartments, four valves as smooth diodes (a resistance switching on a log scale between
+// open and closed with the pressure difference). Units mL, mmHg, ms. Total blood volume (chamber
+// volumes plus C p of each compartment) is a linear invariant of the equations.
+class ClosedLoopCirculation {
+public:
+  enum Chamber { LA, LV, RA, RV };
+  enum State {
+    VLa,
+    VLv,
+    VRa,
+    VRv, // chamber volumes (mL)
+    PSysAr,
+    PSysVen,
+    PPulAr,
+    PPulVen, // compartment pressures (mmHg)
+    QSysAr,
+    QSysVen,
+    QPulAr,
+    QPulVen, // compartment outflows (mL/ms)
+    kNumStates
+  };
+  using Pressures = std::array<double, 4>; // LA, LV, RA, RV (mmHg)
+  struct ValveFlows {
+    double mitral, aortic, tricuspid, pulmonary; // mL/ms
+  };
+
+  explicit ClosedLoopCirculation(CirculationParams p = {});
+  const CirculationParams& params() const { return p_; }
+  // Regazzoni et al.'s initial state (volumes 65, 120, 65, 145 mL; pressures 80, 30, 35, 24).
+  std::vector<double> initial_state() const;
+  // dy/dt for given chamber pressures; the chamber volumes change by inflow minus outflow.
+  void rhs(const double* y, const Pressures& chambers, double* dydt) const;
+  ValveFlows valve_flows(const double* y, const Pressures& chambers) const;
+  // Chamber pressures of the 0D elastance model at time t.
+  Pressures elastance_pressures(const double* y, double t_ms) const;
+  double blood_volume_mL(const double* y) const;
+
+private:
+  CirculationParams p_;
+};
+
+} // namespace beatfield::mechanics

@@ -1,0 +1,119 @@
+#include "mechanics/hemodynamics.hpp"
+
+#include "core/error.hpp"
+#include "core/stiff_ode.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace beatfield::mechanics {
+
+const char* phase_name(CardiacPhase phase) {
+  switch (phase) {
+  case CardiacPhase::AtrialContraction:
+    return "atrial_contraction";
+  case CardiacPhase::IsovolumicContraction:
+    return "isovolumic_contraction";
+  case CardiacPhase::Ejection:
+    return "ejection";
+  case CardiacPhase::IsovolumicRelaxation:
+    return "isovolumic_relaxation";
+  case CardiacPhase::Filling:
+    return "filling";
+  }
+  return "";
+}
+
+std::vector<CardiacPhase> cardiac_phases(const std::vector<HemodynamicSample>& samples) {
+  const double open = 1e-3; // mL/ms
+  std::vector<CardiacPhase> phases;
+  CardiacPhase last = CardiacPhase::Filling;
+  for (const HemodynamicSample& s : samples) {
+    CardiacPhase p;
+    if (s.flows.aortic > open)
+      p = CardiacPhase::Ejection;
+    else if (s.flows.mitral > open)
+      p = s.atria_active ? CardiacPhase::AtrialContraction : CardiacPhase::Filling;
+    else if (last == CardiacPhase::Ejection || last == CardiacPhase::IsovolumicRelaxation)
+      p = CardiacPhase::IsovolumicRelaxation;
+    else
+      p = CardiacPhase::IsovolumicContraction;
+    phases.push_back(last = p);
+  }
+  return phases;
+}
+
+BeatMetrics beat_metrics(const std::vector<HemodynamicSample>& beat) {
+  if (beat.empty()) throw Error("haemodynamics: no samples in the beat");
+  BeatMetrics m;
+  auto extremes = [&](auto value, double& lo, double& hi) {
+    lo = 1e300, hi = -1e300;
+    for (const auto& s : beat) lo = std::min(lo, value(s)), hi = std::max(hi, value(s));
+  };
+  extremes([](const HemodynamicSample& s) { return s.volume_mL[1]; }, m.lv_esv_ml, m.lv_edv_ml);
+  extremes([](const HemodynamicSample& s) { return s.volume_mL[3]; }, m.rv_esv_ml, m.rv_edv_ml);
+  extremes([](const HemodynamicSample& s) { return s.aortic_mmHg; }, m.aortic_dia_mmhg,
+           m.aortic_sys_mmhg);
+  extremes([](const HemodynamicSample& s) { return s.pulmonary_artery_mmHg; }, m.pa_dia_mmhg,
+           m.pa_sys_mmhg);
+  double unused;
+  extremes([](const HemodynamicSample& s) { return s.pressure_mmHg[1]; }, unused, m.lv_peak_mmhg);
+  extremes([](const HemodynamicSample& s) { return s.pressure_mmHg[3]; }, unused, m.rv_peak_mmhg);
+  m.lv_ef = (m.lv_edv_ml - m.lv_esv_ml) / m.lv_edv_ml;
+  m.rv_ef = (m.rv_edv_ml - m.rv_esv_ml) / m.rv_edv_ml;
+  for (const auto& s : beat)
+    m.la_mean_mmhg += s.pressure_mmHg[0], m.ra_mean_mmhg += s.pressure_mmHg[2];
+  m.la_mean_mmhg /= beat.size(), m.ra_mean_mmhg /= beat.size();
+  const std::vector<CardiacPhase> phases = cardiac_phases(beat);
+  for (size_t k = 0; k < beat.size(); ++k)
+    if (k == 0 || phases[k] != phases[k - 1])
+      m.phase_starts_ms.emplace_back(phases[k], beat[k].t_ms);
+  return m;
+}
+
+ElastanceLoopRun run_elastance_loop(const ClosedLoopCirculation& loop, int max_beats,
+                                    double tolerance, double sample_ms) {
+  using C = ClosedLoopCirculation;
+  const double period = loop.params().period_ms;
+  StiffOde ode(
+      [&](double t, const double* y, double* d) { loop.rhs(y, loop.elastance_pressures(y, t), d); },
+      loop.initial_state(), 0.0, 1e-9, 1e-9, 1.0);
+  ElastanceLoopRun run;
+  run.blood_volume_mL = loop.blood_volume_mL(ode.state());
+  auto sample = [&] {
+    const double* y = ode.state();
+    const double t = ode.time();
+    HemodynamicSample s;
+    s.t_ms = t;
+    const C::Pressures p = loop.elastance_pressures(y, t);
+    for (int c = 0; c < 4; ++c) s.volume_mL[c] = y[c], s.pressure_mmHg[c] = p[c];
+    s.aortic_mmHg = y[C::PSysAr], s.pulmonary_artery_mmHg = y[C::PPulAr];
+    s.flows = loop.valve_flows(y, p);
+    s.atria_active = loop.params().la.activation(t, period) > 0;
+    run.samples.push_back(s);
+    run.blood_volume_drift_mL = std::max(run.blood_volume_drift_mL,
+                                         std::abs(loop.blood_volume_mL(y) - run.blood_volume_mL));
+  };
+  const int per_beat = static_cast<int>(std::lround(period / sample_ms));
+  std::vector<double> start(ode.state(), ode.state() + C::kNumStates);
+  for (run.beats = 1; run.beats <= max_beats; ++run.beats) {
+    for (int k = 0; k < per_beat; ++k) {
+      sample();
+      ode.advance_to((run.beats - 1) * period + (k + 1) * period / per_beat);
+    }
+    double change = 0;
+    for (int k = 0; k < C::QSysAr; ++k) // volumes and pressures
+      change =
+          std::max(change, std::abs(ode.state()[k] - start[k]) / std::max(std::abs(start[k]), 1.0));
+    start.assign(ode.state(), ode.state() + C::kNumStates);
+    if (change < tolerance) {
+      run.converged = true;
+      break;
+    }
+  }
+  run.beats = std::min(run.beats, max_beats);
+  run.final_state = start;
+  return run;
+}
+
+} // namespace beatfield::mechanics

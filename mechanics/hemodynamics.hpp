@@ -1,0 +1,55 @@
+#pragma once
+#include "mechanics/closed_loop_circulation.hpp"
+
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace beatfield::mechanics {
+
+// One sample of a beat's haemodynamics (mL, mmHg, mL/ms).
+struct HemodynamicSample {
+  double t_ms = 0;
+  std::array<double, 4> volume_mL{}, pressure_mmHg{}; // LA, LV, RA, RV
+  double aortic_mmHg = 0, pulmonary_artery_mmHg = 0;
+  ClosedLoopCirculation::ValveFlows flows{};
+  bool atria_active = false; // atrial contraction under way
+};
+
+// The left heart's phases, from its valve flows (a valve counts as open above 1 mL/s) and the
+// atrial activation: filling with the atria contracting is atrial contraction; both valves
+// closed is isovolumic contraction after filling and isovolumic relaxation after ejection.
+enum class CardiacPhase {
+  AtrialContraction,
+  IsovolumicContraction,
+  Ejection,
+  IsovolumicRelaxation,
+  Filling
+};
+const char* phase_name(CardiacPhase phase); // snake_case: "atrial_contraction", ...
+std::vector<CardiacPhase> cardiac_phases(const std::vector<HemodynamicSample>& samples);
+
+struct BeatMetrics {
+  double lv_edv_ml = 0, lv_esv_ml = 0, lv_ef = 0, rv_edv_ml = 0, rv_esv_ml = 0, rv_ef = 0;
+  double aortic_sys_mmhg = 0, aortic_dia_mmhg = 0, pa_sys_mmhg = 0, pa_dia_mmhg = 0;
+  double lv_peak_mmhg = 0, rv_peak_mmhg = 0, la_mean_mmhg = 0, ra_mean_mmhg = 0;
+  std::vector<std::pair<CardiacPhase, double>> phase_starts_ms; // in order of occurrence
+};
+// Metrics of the samples of one beat: EDV/ESV are the largest/smallest ventricular volumes.
+BeatMetrics beat_metrics(const std::vector<HemodynamicSample>& beat);
+
+// The stand-alone 0D loop with time-varying-elastance chambers, integrated with CVODE and
+// sampled every sample_ms, until the volumes and pressures at the start of a beat change by
+// less than `tolerance` (relative) from the beat before, or max_beats.
+struct ElastanceLoopRun {
+  std::vector<HemodynamicSample> samples; // every beat
+  std::vector<double> final_state;
+  int beats = 0;
+  bool converged = false;
+  double blood_volume_mL = 0, blood_volume_drift_mL = 0; // initial, and the largest change
+};
+ElastanceLoopRun run_elastance_loop(const ClosedLoopCirculation& loop, int max_beats,
+                                    double tolerance, double sample_ms = 1.0);
+
+} // namespace beatfield::mechanics

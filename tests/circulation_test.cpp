@@ -1,0 +1,93 @@
+// Closed-loop lumped circulation in its stand-alone 0D mode (time-varying elastance chambers).
+#include "mechanics/closed_loop_circulation.hpp"
+#include "mechanics/hemodynamics.hpp"
+
+#include <cmath>
+#include <gtest/gtest.h>
+
+namespace beatfield::mechanics {
+namespace {
+
+TEST(Circulation, ElastanceActivationIsARaisedCosine) {
+  const ElastanceChamber lv{2.75, 0.08, 5, 0.0, 0.34, 0.17};
+  const double T = 1000;
+  EXPECT_NEAR(lv.activation(0, T), 0, 1e-12);
+  EXPECT_NEAR(lv.activation(170, T), 0.5, 1e-12);                        // half way up
+  EXPECT_NEAR(lv.activation(340, T), 1, 1e-12);                          // peak
+  EXPECT_NEAR(lv.activation(340 + 85, T), 0.5, 1e-12);                   // half way down
+  EXPECT_NEAR(lv.activation(600, T), 0, 1e-12);                          // relaxed
+  EXPECT_NEAR(lv.pressure_mmHg(105, 340, T), (2.75 + 0.08) * 100, 1e-9); // E (V - V0)
+  const ElastanceChamber la{0.07, 0.09, 4, 0.9, 0.17, 0.17};             // wraps over the period
+  EXPECT_NEAR(la.activation(900 + 170 - 1000, T), 1, 1e-12);
+}
+
+TEST(Circulation, ValvesAreSmoothDiodes) {
+  const ClosedLoopCirculation loop;
+  std::vector<double> y = loop.initial_state();
+  // LA 10 mmHg above LV: the mitral valve conducts through its open resistance (0.0075 mmHg
+  // s/mL = 7.5 mmHg ms/mL); reversed, it leaks through the closed one. The arctan Heaviside is
+  // 1e-4 from its limit at 10 mmHg, which moves log10 R by 7e-4: 0.2% in the flow.
+  const auto open = loop.valve_flows(y.data(), {20, 10, 0, 0});
+  EXPECT_NEAR(open.mitral, 10 / 7.5, 2e-3 * 10 / 7.5);
+  const auto shut = loop.valve_flows(y.data(), {10, 20, 0, 0});
+  EXPECT_NEAR(shut.mitral, -10 / 75006.2e3, 2e-3 * 10 / 75006.2e3);
+  // At equal pressures the valve is half way (log-mean resistance) and carries nothing.
+  EXPECT_EQ(loop.valve_flows(y.data(), {10, 10, 0, 0}).mitral, 0.0);
+}
+
+TEST(Circulation, ZeroDLoopConservesBloodAndGivesHealthyPressures) {
+  const ClosedLoopCirculation loop;
+  const ElastanceLoopRun run = run_elastance_loop(loop, 40, 1e-3);
+  ASSERT_FALSE(run.samples.empty());
+  std::printf("0D loop: %d beats (%s), blood volume %.1f mL, drift %.3g mL\n", run.beats,
+              run.converged ? "converged" : "not converged", run.blood_volume_mL,
+              run.blood_volume_drift_mL);
+  // Blood volume is a linear invariant; BDF with Newton preserves it to round-off.
+  EXPECT_LT(run.blood_volume_drift_mL, 1e-10 * run.blood_volume_mL);
+  EXPECT_TRUE(run.converged);
+  const int per_beat = static_cast<int>(loop.params().period_ms);
+  const std::vector<HemodynamicSample> last(run.samples.end() - per_beat, run.samples.end());
+  const BeatMetrics m = beat_metrics(last);
+  std::printf("aorta %.1f/%.1f, PA %.1f/%.1f mmHg; LV EDV %.1f ESV %.1f EF %.3f; RV EF %.3f; LA "
+              "mean %.1f, RA mean %.1f mmHg\n",
+              m.aortic_sys_mmhg, m.aortic_dia_mmhg, m.pa_sys_mmhg, m.pa_dia_mmhg, m.lv_edv_ml,
+              m.lv_esv_ml, m.lv_ef, m.rv_ef, m.la_mean_mmhg, m.ra_mean_mmhg);
+  // Healthy adult ranges (the targets of the coupled beat): aorta 115-135 / 80-90 mmHg, PA
+  // about 25/10, LVEF 50-65%, RVEF 40-60%, mean LA 4-12 and RA 2-8 mmHg.
+  EXPECT_GT(m.aortic_sys_mmhg, 115);
+  EXPECT_LT(m.aortic_sys_mmhg, 135);
+  EXPECT_GT(m.aortic_dia_mmhg, 80);
+  EXPECT_LT(m.aortic_dia_mmhg, 90);
+  EXPECT_GT(m.pa_sys_mmhg, 18);
+  EXPECT_LT(m.pa_sys_mmhg, 30);
+  EXPECT_GT(m.pa_dia_mmhg, 6);
+  EXPECT_LT(m.pa_dia_mmhg, 15);
+  EXPECT_GT(m.lv_ef, 0.5);
+  EXPECT_LT(m.lv_ef, 0.65);
+  EXPECT_GT(m.rv_ef, 0.4);
+  EXPECT_LT(m.rv_ef, 0.6);
+  EXPECT_GT(m.la_mean_mmhg, 4);
+  EXPECT_LT(m.la_mean_mmhg, 12);
+  EXPECT_GT(m.ra_mean_mmhg, 2);
+  EXPECT_LT(m.ra_mean_mmhg, 8);
+  // The phases follow each other in the physiological order, once each per beat.
+  const std::vector<CardiacPhase> order = {
+      CardiacPhase::AtrialContraction, CardiacPhase::IsovolumicContraction, CardiacPhase::Ejection,
+      CardiacPhase::IsovolumicRelaxation, CardiacPhase::Filling};
+  ASSERT_GE(m.phase_starts_ms.size(), 5u);
+  size_t first = 0;
+  while (m.phase_starts_ms[first].first != CardiacPhase::AtrialContraction) ++first;
+  for (size_t k = 0; k < 5 && first + k < m.phase_starts_ms.size(); ++k) {
+    std::printf("  %s from %.0f ms\n", phase_name(m.phase_starts_ms[first + k].first),
+                m.phase_starts_ms[first + k].second);
+    EXPECT_EQ(m.phase_starts_ms[first + k].first, order[k]);
+  }
+  // Isovolumic phases keep the LV volume (valves shut): less than 1 mL change.
+  const std::vector<CardiacPhase> phases = cardiac_phases(last);
+  for (size_t k = 1; k < last.size(); ++k)
+    if (phases[k] == CardiacPhase::IsovolumicContraction && phases[k - 1] == phases[k])
+      EXPECT_NEAR(last[k].volume_mL[1], last[k - 1].volume_mL[1], 0.05) << last[k].t_ms;
+}
+
+} // namespace
+} // namespace beatfield::mechanics
