@@ -1,18 +1,23 @@
-// `beatfield mech land`: the Land et al. 2015 benchmark problems from the command line.
+// `beatfield mech land` (the Land et al. 2015 benchmark problems) and `beatfield mech
+// circulation` (the stand-alone 0D circulation loop).
 #include "core/error.hpp"
 #include "core/io/xdmf.hpp"
 #include "core/run_folder.hpp"
+#include "mechanics/hemodynamics.hpp"
 #include "mechanics/land_benchmark.hpp"
 #include "mechanics/solid_solver.hpp"
 #include "studies/command_options.hpp"
 #include "studies/commands.hpp"
+#include "studies/hemodynamics_report.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 namespace beatfield {
 
 void register_mech_command(CLI::App& app) {
-  CLI::App* mech = app.add_subcommand("mech", "solid mechanics: benchmarks");
+  CLI::App* mech =
+      app.add_subcommand("mech", "solid mechanics and circulation: benchmarks, 0D loop");
   mech->require_subcommand(1);
   struct Args {
     CommandOptions opts;
@@ -103,6 +108,48 @@ void register_mech_command(CLI::App& app) {
     run.finish("completed");
     std::printf("Land problem %d (refine %d, %d P2 tets, kappa %g kPa): %s\n", a->problem,
                 a->refine, p.solid.mesh.num_cells(), kappa, m.dump().c_str());
+    std::printf("run folder: %s\n", run.path().string().c_str());
+  });
+
+  struct CircArgs {
+    CommandOptions opts;
+    double cl_ms = 850, tolerance = 1e-3;
+    int max_beats = 50;
+  };
+  auto c = std::make_shared<CircArgs>();
+  CLI::App* circ = mech->add_subcommand(
+      "circulation", "closed-loop lumped circulation with time-varying-elastance chambers (0D)");
+  circ->add_option("--cl", c->cl_ms, "heart period in ms")->capture_default_str();
+  circ->add_option("--max-beats", c->max_beats, "give up after this many beats")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  circ->add_option("--tolerance", c->tolerance,
+                   "periodic when volumes and pressures change by less than this (relative) "
+                   "from one beat to the next")
+      ->capture_default_str();
+  c->opts.add_to(*circ, false);
+  circ->callback([c] {
+    RunFolder run("mech-circulation", c->opts.out, command_line());
+    mechanics::CirculationParams params;
+    params.period_ms = c->cl_ms;
+    const mechanics::ClosedLoopCirculation loop(params);
+    const mechanics::ElastanceLoopRun r =
+        mechanics::run_elastance_loop(loop, c->max_beats, c->tolerance);
+    const auto per_beat = static_cast<std::ptrdiff_t>(std::lround(c->cl_ms));
+    const std::vector<mechanics::HemodynamicSample> last(r.samples.end() - per_beat,
+                                                         r.samples.end());
+    report_hemodynamics(run, r.samples, last);
+    run.set_metrics({{"beats", r.beats},
+                     {"converged", r.converged},
+                     {"blood_volume_ml", r.blood_volume_mL},
+                     {"blood_volume_drift_ml", r.blood_volume_drift_mL}});
+    run.finish(r.converged ? "completed" : "completed (not periodic)");
+    const mechanics::BeatMetrics m = mechanics::beat_metrics(last);
+    std::printf("0D circulation at %g ms: %s after %d beats; aorta %.0f/%.0f, PA %.0f/%.0f mmHg, "
+                "LVEF %.2f, RVEF %.2f; blood volume %.1f mL (drift %.2g mL)\n",
+                c->cl_ms, r.converged ? "periodic" : "NOT periodic", r.beats, m.aortic_sys_mmhg,
+                m.aortic_dia_mmhg, m.pa_sys_mmhg, m.pa_dia_mmhg, m.lv_ef, m.rv_ef,
+                r.blood_volume_mL, r.blood_volume_drift_mL);
     std::printf("run folder: %s\n", run.path().string().c_str());
   });
 }

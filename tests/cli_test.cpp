@@ -387,3 +387,30 @@ TEST(MechLand, Problem1WritesTheTipWithinThePublishedSpread) {
   EXPECT_TRUE(std::filesystem::exists(out / "deformation.xdmf"));
   EXPECT_NE(run("mech land --problem 4 --out " + (dir / "bad").string(), dir / "bad.txt"), 0);
 }
+
+// `mech circulation` end to end: the 0D loop becomes periodic, conserves blood, and writes the
+// traces, figures and the beat metrics the coupled beat reports too.
+TEST(MechCirculation, ZeroDLoopWritesTracesFiguresAndMetrics) {
+  const auto dir = beatfield::test::temp_dir("mech-circ");
+  const auto out = dir / "run";
+  ASSERT_EQ(run("mech circulation --cl 800 --quiet --out " + out.string(), dir / "log.txt"), 0)
+      << beatfield::test::read_text(dir / "log.txt");
+  for (const char* f : {"circulation.csv", "pv_loops.png", "pressure_volume.png"})
+    EXPECT_GT(std::filesystem::file_size(out / f), 1000u) << f;
+  const auto m = json_of(out / "metrics.json");
+  EXPECT_TRUE(m["converged"].get<bool>());
+  EXPECT_LT(m["blood_volume_drift_ml"].get<double>(), 1e-10 * m["blood_volume_ml"].get<double>());
+  // Stroke volumes of the two ventricles agree on a periodic beat (mass balance), within 0.5 mL.
+  EXPECT_NEAR(m["lv_edv_ml"].get<double>() - m["lv_esv_ml"].get<double>(),
+              m["rv_edv_ml"].get<double>() - m["rv_esv_ml"].get<double>(), 0.5);
+  // The phases follow each other: isovolumic contraction, ejection, relaxation, filling.
+  EXPECT_LT(m["phase_isovolumic_contraction_start_ms"].get<double>(),
+            m["phase_ejection_start_ms"].get<double>());
+  EXPECT_LT(m["phase_ejection_start_ms"].get<double>(),
+            m["phase_isovolumic_relaxation_start_ms"].get<double>());
+  EXPECT_LT(m["phase_isovolumic_relaxation_start_ms"].get<double>(),
+            m["phase_filling_start_ms"].get<double>());
+  const std::string csv = beatfield::test::read_text(out / "circulation.csv");
+  EXPECT_EQ(csv.rfind("t_ms,v_la_ml,v_lv_ml", 0), 0u);
+  EXPECT_NE(csv.find(",ejection\n"), std::string::npos);
+}

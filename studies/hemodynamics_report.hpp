@@ -1,0 +1,17 @@
+#pragma once
+#include "core/run_folder.hpp"
+#include "mechanics/hemodynamics.hpp"
+
+#include <vector>
+
+namespace beatfield {
+
+// A beat's haemodynamics in a run folder: circulation.csv (every sample: time, chamber volumes
+// and pressures, aortic and pulmonary artery pressure, valve flows, phase), pv_loops.png (LV and
+// RV of the last beat), pressure_volume.png (pressures and volumes over time, the last beat's
+// phases shaded), and the last beat's metrics (lv_ef, lv_edv_ml, ..., aortic_sys_mmhg, ...,
+// phase_<name>_start_ms).
+void report_hemodynamics(RunFolder& run, const std::vector<mechanics::HemodynamicSample>& all,
+                         const std::vector<mechanics::HemodynamicSample>& last_beat);
+
+} // namespace beatfield
