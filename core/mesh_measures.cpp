@@ -91,4 +91,12 @@ MeshQuality mesh_quality(const TetMesh& mesh) {
   return m;
 }
 
+double mean_edge_mm(const TetMesh& m) {
+  double sum = 0;
+  for (int c = 0; c < m.num_cells(); ++c)
+    for (const auto& e : kTetEdges)
+      sum += (m.points.col(m.cells(e[0], c)) - m.points.col(m.cells(e[1], c))).norm();
+  return m.num_cells() ? sum / (6.0 * m.num_cells()) : 0.0;
+}
+
 } // namespace beatfield

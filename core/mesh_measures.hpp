@@ -18,6 +18,9 @@ struct CellQuality {
 };
 CellQuality cell_quality(const TetMesh& mesh, int cell);
 
+// Mean length of the cells' six vertex-to-vertex edges (mm), each cell counting its own.
+double mean_edge_mm(const TetMesh& mesh);
+
 struct MeshQuality {
   double min_dihedral_deg = 0, mean_dihedral_deg = 0;
   double min_radius_ratio = 0, mean_radius_ratio = 0;

@@ -1,6 +1,7 @@
 #include "studies/whole_heart_ep.hpp"
 
 #include "core/error.hpp"
+#include "core/mesh_measures.hpp"
 #include "data/model_labels.hpp"
 #include "ep/tissue_conductivity.hpp"
 #include "studies/cv_cache.hpp"
@@ -12,14 +13,6 @@
 
 namespace beatfield {
 namespace {
-
-double average_edge_mm(const TetMesh& m) {
-  double sum = 0;
-  for (int c = 0; c < m.num_cells(); ++c)
-    for (const auto& e : kTetEdges)
-      sum += (m.points.col(m.cells(e[0], c)) - m.points.col(m.cells(e[1], c))).norm();
-  return sum / (6.0 * m.num_cells());
-}
 
 // Ventricular endocardial node of `chamber` at mid height (30-70% of the chamber's extent along
 // the long axis from the apex) that lies farthest along `direction`: the root sites of the
@@ -73,7 +66,7 @@ bool is_atrial(int chamber) {
 
 WholeHeartEp::WholeHeartEp(const data::HeartModel& model, const Config& cfg) {
   const TetMesh& ep = model.ep;
-  dx_ = average_edge_mm(ep);
+  dx_ = beatfield::mean_edge_mm(ep);
   const auto start = std::chrono::steady_clock::now();
   const std::string ventricular = cfg.get_string("ep.model"),
                     atrial_setting = cfg.get_string("ep.atrial_model");

@@ -1,0 +1,48 @@
+#pragma once
+#include "core/assembly.hpp"
+#include "core/tet_mesh.hpp"
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace beatfield {
+
+// The maps between a model's EP mesh (P1, myocardium) and its mechanics mesh (P2), located once
+// in the reference configuration (CGAL AABB trees over the cells):
+// - active tension from EP nodes to the mechanics Gauss points of myocardium cells (P1
+//   interpolation; Gauss points of other cells get none);
+// - displacement, fibre stretch and stretch rate from the mechanics solution to the EP nodes
+//   through the quadratic shape functions and their gradients (F = I + grad u at the node,
+//   lambda = |F f0| with the EP fibre f0, d lambda/dt = (F f0).(grad v f0) / lambda).
+// Both reproduce linear fields exactly (P2 also quadratic displacements) where the meshes cover
+// the same domain; points outside the other mesh (curved surfaces discretised differently) take
+// the nearest myocardium cell, and the largest such distance is reported.
+class ElectromechanicalMapping {
+public:
+  // gauss_mm: reference positions of the mechanics Gauss points, cell-major, gauss_per_cell of
+  // each mechanics cell; ep must have the point field "fibre".
+  ElectromechanicalMapping(const TetMesh& ep, const TetMesh& mechanics,
+                           const Eigen::Matrix3Xd& gauss_mm, int gauss_per_cell);
+
+  Eigen::VectorXd tension_at_gauss_points(const Eigen::VectorXd& ep_values) const;
+  Eigen::Matrix3Xd displacement_at_ep(const Eigen::Matrix3Xd& mech_displacement_mm) const;
+  // Fibre stretch and its rate (1/ms) at the EP nodes from the mechanics displacement and
+  // velocity (mm/ms), 3 x mechanics nodes each.
+  void fibre_kinematics(const Eigen::Matrix3Xd& displacement_mm,
+                        const Eigen::Matrix3Xd& velocity_mm_per_ms, Eigen::VectorXd& stretch,
+                        Eigen::VectorXd& stretch_rate_per_ms) const;
+
+  double max_ep_outside_mm() const { return ep_outside_mm_; }       // EP nodes outside mechanics
+  double max_gauss_outside_mm() const { return gauss_outside_mm_; } // Gauss points outside EP
+
+private:
+  SparseMatrix ep_to_gauss_, mech_to_ep_; // interpolation weights
+  // Per EP node: its mechanics cell and dN/dX there (10 x 3), for F.
+  std::vector<int> ep_cell_;
+  std::vector<Eigen::Matrix<double, 10, 3>> ep_gradient_;
+  Eigen::Matrix3Xd ep_fibre_;
+  const TetMesh& mech_;
+  double ep_outside_mm_ = 0, gauss_outside_mm_ = 0;
+};
+
+} // namespace beatfield
