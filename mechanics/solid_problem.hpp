@@ -42,6 +42,18 @@ struct RobinCondition {
   double normal_damping_kPa_ms_per_mm = 0, tangential_damping_kPa_ms_per_mm = 0;
 };
 
+// Frictionless penalty contact of a surface of the solid against a fixed obstacle surface (the
+// pericardial sac or torso cavity wall, which the heart must not cross): penalty per unit area
+// on a smoothed penetration (see pericardial_contact.hpp). The obstacle's triangles are oriented
+// with their normal facing the solid.
+struct ContactCondition {
+  LoadedSurface surface;
+  Eigen::Matrix3Xd obstacle_points_mm;
+  IndexMatrix obstacle_triangles; // 3 x n
+  double penalty_kPa_per_mm = 200;
+  double smoothing_mm = 0.05;
+};
+
 // Everything that defines a solid: reference P2 mesh (mm), materials by cell label, the local
 // fibre frame, boundary conditions and surfaces that carry pressure.
 struct SolidProblem {
@@ -53,6 +65,7 @@ struct SolidProblem {
   std::vector<DirichletCondition> dirichlet;
   std::vector<LoadedSurface> pressure_surfaces; // pressure set on the solver per surface
   std::vector<RobinCondition> robin;
+  std::vector<ContactCondition> contact;
   int quadrature_degree = 2; // tets; surfaces use degree 4 (exact for the quadratic geometry)
 };
 

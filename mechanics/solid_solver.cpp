@@ -4,6 +4,7 @@
 #include "core/quadrature.hpp"
 #include "core/shape_functions.hpp"
 #include "core/stopwatch.hpp"
+#include "mechanics/pericardial_contact.hpp"
 #include "mechanics/surface_integrals.hpp"
 
 #include <Eigen/LU>
@@ -78,6 +79,10 @@ SolidSolver::SolidSolver(SolidProblem problem, NewtonOptions options)
   }
   for (const auto& s : problem_.pressure_surfaces)
     surface_owner_.push_back(triangle_owners(mesh, s.triangles, s.name));
+  for (const auto& k : problem_.contact) {
+    contact_owner_.push_back(triangle_owners(mesh, k.surface.triangles, k.surface.name));
+    contact_obstacle_.push_back(std::make_unique<ContactObstacle>(k));
+  }
   robin_stiffness_ = pattern_.zero_matrix();
   robin_damping_ = pattern_.zero_matrix();
   for (const auto& r : problem_.robin)
@@ -268,6 +273,9 @@ bool SolidSolver::evaluate(const Eigen::VectorXd& state, bool with_matrix, Evalu
                                             robin_stiffness_.nonZeros());
     energy += 0.5 * state.dot(robin_stiffness_ * state);
   }
+  for (size_t k = 0; k < problem_.contact.size(); ++k)
+    add_contact_forces(problem_.contact[k], *contact_obstacle_[k], contact_owner_[k], xs, pattern_,
+                       out.residual, with_matrix ? &out.tangent : nullptr);
   out.energy_uJ = energy;
   return out.residual.allFinite();
 }
@@ -533,6 +541,12 @@ Eigen::VectorXd SolidSolver::mass_times(const Eigen::VectorXd& v3) const {
   for (int n = 0; n < problem_.mesh.num_points(); ++n)
     r.segment<3>(3 * n) = Mv.segment<3>(kSolidDofs * n);
   return r;
+}
+
+ContactSummary SolidSolver::contact_summary(int k) const {
+  Eigen::VectorXd scratch = Eigen::VectorXd::Zero(num_dofs());
+  return add_contact_forces(problem_.contact.at(k), *contact_obstacle_.at(k), contact_owner_.at(k),
+                            positions(u_), pattern_, scratch, nullptr);
 }
 
 double SolidSolver::strain_energy_uJ() const {

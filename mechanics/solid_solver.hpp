@@ -1,6 +1,7 @@
 #pragma once
 #include "core/assembly.hpp"
 #include "core/linear_solver.hpp"
+#include "mechanics/pericardial_contact.hpp"
 #include "mechanics/solid_problem.hpp"
 
 #include <Eigen/Core>
@@ -100,7 +101,10 @@ public:
   // M v for a velocity of 3 per node (mN), e.g. for momentum.
   Eigen::VectorXd mass_times(const Eigen::VectorXd& v) const;
 
-  double strain_energy_uJ() const;       // kPa mm^3 = uJ
+  // Gap and force of contact condition k at the current displacement.
+  ContactSummary contact_summary(int k) const;
+  // Stored energy of the material, pressure and springs (kPa mm^3 = uJ; contact not counted).
+  double strain_energy_uJ() const;
   double kinetic_energy_uJ() const;      // mg (mm/ms)^2 = uJ
   Eigen::VectorXd fibre_stretch() const; // |F f0| per Gauss point
   double min_jacobian() const;           // smallest det F over the Gauss points
@@ -131,6 +135,8 @@ private:
   std::vector<Eigen::Matrix3Xd> prescribed_;
   std::vector<char> fixed_; // per dof
   std::vector<std::vector<std::pair<int, Eigen::Matrix<int, 6, 1>>>> surface_owner_;
+  std::vector<TriangleOwners> contact_owner_; // surfaces of the contact conditions
+  std::vector<std::unique_ptr<ContactObstacle>> contact_obstacle_;
   SparsityPattern pattern_;
   SparseMatrix robin_stiffness_, robin_damping_;
   std::unique_ptr<LinearSolver> cholmod_, umfpack_;

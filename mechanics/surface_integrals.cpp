@@ -18,16 +18,15 @@ Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& a) {
   return A;
 }
 
-// A 6-node triangle's displacement block as a cell block (kSolidDofs per node).
-void scatter(const Eigen::Matrix<int, 6, 1>& local, const Eigen::Matrix<double, 18, 18>& Kt,
-             Eigen::MatrixXd& Ke) {
+} // namespace
+
+void scatter_triangle_block(const Eigen::Matrix<int, 6, 1>& local,
+                            const Eigen::Matrix<double, 18, 18>& Kt, Eigen::MatrixXd& Ke) {
   Ke.setZero(10 * kSolidDofs, 10 * kSolidDofs);
   for (int a = 0; a < 6; ++a)
     for (int b = 0; b < 6; ++b)
       Ke.block<3, 3>(kSolidDofs * local[a], kSolidDofs * local[b]) = Kt.block<3, 3>(3 * a, 3 * b);
 }
-
-} // namespace
 
 TriangleOwners triangle_owners(const TetMesh& mesh, const IndexMatrix& tri,
                                const std::string& name) {
@@ -102,7 +101,7 @@ void add_pressure_load(const LoadedSurface& s, const TriangleOwners& owners,
         }
       }
       if (!K) continue;
-      scatter(owners[t].second, Kt, Ke);
+      scatter_triangle_block(owners[t].second, Kt, Ke);
       pattern.add(*K, owners[t].first, Ke);
     }
   }
@@ -132,9 +131,9 @@ void add_robin_matrices(const TetMesh& mesh, const RobinCondition& robin,
           Cs.block<3, 3>(3 * a, 3 * b) += dA * q.N[a] * q.N[b] * c;
         }
     }
-    scatter(owners[t].second, Ks, Ke);
+    scatter_triangle_block(owners[t].second, Ks, Ke);
     pattern.add(stiffness, owners[t].first, Ke);
-    scatter(owners[t].second, Cs, Ke);
+    scatter_triangle_block(owners[t].second, Cs, Ke);
     pattern.add(damping, owners[t].first, Ke);
   }
 }

@@ -28,6 +28,11 @@ struct SurfacePointData {
 };
 std::vector<SurfacePointData> surface_points(const Eigen::Matrix<double, 3, 6>& x);
 
+// A 6-node triangle's 18 x 18 displacement block as its owner cell's element matrix
+// (kSolidDofs per node, zero elsewhere): surface terms go through the cells' sparsity pattern.
+void scatter_triangle_block(const Eigen::Matrix<int, 6, 1>& local,
+                            const Eigen::Matrix<double, 18, 18>& Kt, Eigen::MatrixXd& Ke);
+
 // Follower pressure p (kPa) on the surface at current positions x: residual += p int N n da and,
 // if K is given, its consistent (unsymmetric) tangent.
 void add_pressure_load(const LoadedSurface& surface, const TriangleOwners& owners,
