@@ -98,6 +98,12 @@ public:
   // One Newmark step; on failure the state is left as it was (the caller may retry with dt/2).
   NewtonReport advance(double dt_ms);
   Eigen::VectorXd velocity() const; // 3 per node (mm/ms)
+  // The dynamic state (displacement and pressure, velocity, acceleration), to retry a step.
+  struct DynamicState {
+    Eigen::VectorXd state, velocity, acceleration;
+  };
+  DynamicState dynamic_state() const { return {u_, v_, a_}; }
+  void restore(const DynamicState& s) { u_ = s.state, v_ = s.velocity, a_ = s.acceleration; }
   // M v for a velocity of 3 per node (mN), e.g. for momentum.
   Eigen::VectorXd mass_times(const Eigen::VectorXd& v) const;
 

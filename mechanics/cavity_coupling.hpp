@@ -1,0 +1,59 @@
+#pragma once
+#include "mechanics/cavity_volume.hpp"
+#include "mechanics/closed_loop_circulation.hpp"
+#include "mechanics/hemodynamics.hpp"
+#include "mechanics/solid_solver.hpp"
+
+#include <vector>
+
+namespace beatfield::mechanics {
+
+// A heart chamber of the finite-element model: its closed cavity surface and the solver's
+// pressure surface (endocardium) that its blood pressure loads.
+struct FeChamber {
+  ClosedLoopCirculation::Chamber chamber;
+  CavitySurface cavity;
+  int pressure_surface;
+};
+
+// The dynamic solid's cavities coupled to the closed-loop circulation. Each step solves the FE
+// chambers' pressures P so that their cavity volumes after the Newmark step equal the 0D
+// volumes after the same step (the 0D integrated by CVODE with P held over the step): Newton on
+// R(P) = V_FE(P) - V_0D(P) with the Jacobian diag(C_FE) - dV_0D/dP, where the FE cavity
+// compliance C_FE comes from a finite difference at the first step and secant updates after,
+// and dV_0D/dP from finite differences of the 0D step. Chambers outside the FE model follow their
+// elastance. The 0D volumes of the FE chambers start at the FE volumes.
+class CavityCirculationCoupling {
+public:
+  CavityCirculationCoupling(SolidSolver& solid, std::vector<FeChamber> chambers,
+                            ClosedLoopCirculation loop, double t0_ms = 0);
+  struct StepReport {
+    bool converged = false;
+    int iterations = 0;            // pressure Newton iterations (solid steps)
+    double volume_mismatch_mL = 0; // largest |V_FE - V_0D| at the end
+    std::string failure;
+  };
+  // One step of dt; on failure the solid and the circulation are left at the step's start.
+  StepReport step(double dt_ms, double tolerance_mL = 1e-3, int max_iterations = 12);
+
+  double time_ms() const { return t_; }
+  const std::vector<double>& circulation_state() const { return y_; }
+  ClosedLoopCirculation::Pressures chamber_pressures() const; // mmHg, FE and elastance chambers
+  double fe_volume_mL(int k) const;                           // k-th FE chamber
+  HemodynamicSample sample() const;
+
+private:
+  ClosedLoopCirculation::Pressures pressures_with(const std::vector<double>& y, double t,
+                                                  const std::vector<double>& fe_p) const;
+  std::vector<double> advance_0d(double dt, const std::vector<double>& fe_p) const;
+  std::vector<double> fe_volumes() const;
+  void load_solid(const std::vector<double>& fe_p);
+
+  SolidSolver& solid_;
+  std::vector<FeChamber> chambers_;
+  ClosedLoopCirculation loop_;
+  std::vector<double> y_, p_, compliance_; // 0D state; FE pressures (mmHg); C_FE (mL/mmHg)
+  double t_ = 0;
+};
+
+} // namespace beatfield::mechanics
