@@ -15,20 +15,15 @@ IndexMatrix reversed_triangles(const IndexMatrix& t) {
   return r;
 }
 
-CavitySurface close_cavity(const IndexMatrix& wall, int num_mesh_points) {
-  if (wall.rows() != 6) throw Error("cavity: the wall must have 6-node triangles");
-  // Directed boundary edges: used once; the lid runs them the other way.
-  const int edge[3][3] = {{0, 1, 3}, {1, 2, 4}, {2, 0, 5}};
-  std::map<std::pair<int, int>, int> directed; // (from, to) -> midpoint
-  for (int t = 0; t < wall.cols(); ++t)
-    for (const auto& e : edge) directed[{wall(e[0], t), wall(e[1], t)}] = wall(e[2], t);
-  std::map<int, std::pair<int, int>> next; // boundary: from -> (to, midpoint), lid orientation
-  for (const auto& [e, mid] : directed)
-    if (!directed.count({e.second, e.first})) next[e.second] = {e.first, mid};
-  CavitySurface cavity;
-  cavity.num_mesh_points = num_mesh_points;
-  std::vector<Eigen::Matrix<int, 6, 1>> tris;
-  for (int t = 0; t < wall.cols(); ++t) tris.push_back(wall.col(t));
+namespace {
+
+using LidEdges = std::map<int, std::pair<int, int>>; // rim vertex -> (next vertex, midpoint)
+
+// One flat fan lid per closed loop of `next` (in the lid's orientation), centred at the mean of
+// the loop's vertices, appended to the cavity.
+void add_fan_lids(const LidEdges& next, CavitySurface& cavity,
+                  std::vector<Eigen::Matrix<int, 6, 1>>& tris) {
+  const int num_mesh_points = cavity.num_mesh_points;
   std::map<int, bool> done;
   for (const auto& [start, unused] : next) {
     if (done[start]) continue;
@@ -57,8 +52,51 @@ CavitySurface close_cavity(const IndexMatrix& wall, int num_mesh_points) {
       tris.push_back(t);
     }
   }
+}
+
+CavitySurface with_wall(const IndexMatrix& wall, int num_mesh_points,
+                        std::vector<Eigen::Matrix<int, 6, 1>>& tris) {
+  if (wall.rows() != 6) throw Error("cavity: the wall must have 6-node triangles");
+  CavitySurface cavity;
+  cavity.num_mesh_points = num_mesh_points;
+  for (int t = 0; t < wall.cols(); ++t) tris.push_back(wall.col(t));
+  return cavity;
+}
+
+void finish(CavitySurface& cavity, const std::vector<Eigen::Matrix<int, 6, 1>>& tris) {
   cavity.triangles.resize(6, tris.size());
   for (size_t t = 0; t < tris.size(); ++t) cavity.triangles.col(t) = tris[t];
+}
+
+} // namespace
+
+CavitySurface close_cavity(const IndexMatrix& wall, int num_mesh_points) {
+  std::vector<Eigen::Matrix<int, 6, 1>> tris;
+  CavitySurface cavity = with_wall(wall, num_mesh_points, tris);
+  // Directed boundary edges: used once; the lid runs them the other way.
+  const int edge[3][3] = {{0, 1, 3}, {1, 2, 4}, {2, 0, 5}};
+  std::map<std::pair<int, int>, int> directed; // (from, to) -> midpoint
+  for (int t = 0; t < wall.cols(); ++t)
+    for (const auto& e : edge) directed[{wall(e[0], t), wall(e[1], t)}] = wall(e[2], t);
+  LidEdges next;
+  for (const auto& [e, mid] : directed)
+    if (!directed.count({e.second, e.first})) next[e.second] = {e.first, mid};
+  add_fan_lids(next, cavity, tris);
+  finish(cavity, tris);
+  return cavity;
+}
+
+CavitySurface close_cavity(const IndexMatrix& wall, int num_mesh_points,
+                           const std::vector<IndexMatrix>& rims) {
+  std::vector<Eigen::Matrix<int, 6, 1>> tris;
+  CavitySurface cavity = with_wall(wall, num_mesh_points, tris);
+  for (const IndexMatrix& rim : rims) {
+    if (rim.rows() != 3) throw Error("cavity: a lid rim must list (from, to, midpoint) edges");
+    LidEdges next;
+    for (Eigen::Index j = 0; j < rim.cols(); ++j) next[rim(1, j)] = {rim(0, j), rim(2, j)};
+    add_fan_lids(next, cavity, tris);
+  }
+  finish(cavity, tris);
   return cavity;
 }
 

@@ -22,6 +22,11 @@ IndexMatrix reversed_triangles(const IndexMatrix& triangles);
 // The wall (6-node triangles oriented out of the cavity) closed by one flat fan lid per boundary
 // loop, centred at the mean of the loop's vertices.
 CavitySurface close_cavity(const IndexMatrix& wall, int num_mesh_points);
+// The same with the openings given: per opening its rim as (from, to, midpoint) columns, the
+// wall's directed boundary edges (needed where two openings touch at a vertex, which the loop
+// search of the overload above cannot separate).
+CavitySurface close_cavity(const IndexMatrix& wall, int num_mesh_points,
+                           const std::vector<IndexMatrix>& rims);
 
 // Positions of the mesh nodes followed by the virtual nodes.
 Eigen::Matrix3Xd cavity_points(const CavitySurface& cavity, const Eigen::Matrix3Xd& x);

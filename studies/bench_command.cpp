@@ -10,6 +10,7 @@
 #include "mechanics/solid_solver.hpp"
 #include "studies/command_options.hpp"
 #include "studies/commands.hpp"
+#include "studies/heart_mechanics.hpp"
 #include "studies/model_cache.hpp"
 #include "studies/niederer_benchmark.hpp"
 #include "studies/study_schema.hpp"
@@ -218,6 +219,47 @@ void bench_land(int problem, int steps, RunFolder& run) {
                    {tag + "solve_s_per_iteration", r.solve_seconds / its}});
 }
 
+// Passive inflation of the built-in heart's mechanics mesh to diastatic pressures (LV 7.3, RV
+// 6.5, atria 5 mmHg) in four load steps: the size of the coupled beat's solid problem.
+void bench_heart_mech(const Config& cfg, RunFolder& run, bool quiet) {
+  const data::HeartModel model = cached_model(cfg, quiet);
+  HeartSolid h = heart_solid(model);
+  SolidSolver solver(h.problem);
+  const double mmHg = 0.133322, p_mmHg[4] = {7.3, 6.5, 5.0, 5.0}; // lv, rv, la, ra
+  std::vector<double> v0;
+  for (const auto& c : h.chambers)
+    v0.push_back(cavity_volume_mm3(c.cavity, model.mechanics.points));
+  const auto t0 = std::chrono::steady_clock::now();
+  const LoadPathReport r = solver.solve_load_path(
+      [&](double s) {
+        for (int k = 0; k < 4; ++k) solver.set_pressure(k, s * p_mmHg[k] * mmHg);
+      },
+      4);
+  const double wall = seconds_since(t0), its = std::max(1, r.newton_iterations);
+  const Eigen::Matrix3Xd x = solver.current_points();
+  const std::string tag = "heart_mech_" + cfg.get_string("model.preset") + "_";
+  std::printf("  heart %s mechanics: %d P2 tets, %d unknowns, passive inflation in 4 steps: %.1f s "
+              "wall (%s); %d Newton iterations, %d factorizations; %.2f s assembly per iteration, "
+              "%.2f s per factorization and solve; min det F %.3f\n",
+              cfg.get_string("model.preset").c_str(), model.mechanics.num_cells(),
+              solver.num_dofs(), wall, r.completed ? "completed" : r.failure.c_str(),
+              r.newton_iterations, r.factorizations, r.assembly_seconds / its,
+              r.solve_seconds / std::max(1, r.factorizations), solver.min_jacobian());
+  for (size_t k = 0; k < h.chambers.size(); ++k) {
+    const double v = cavity_volume_mm3(h.chambers[k].cavity, x);
+    std::printf("    %s cavity %.1f -> %.1f mL at %.1f mmHg\n",
+                h.problem.pressure_surfaces[k].name.c_str(), 1e-3 * v0[k], 1e-3 * v, p_mmHg[k]);
+    run.set_metric(tag + h.problem.pressure_surfaces[k].name + "_inflated_ml", 1e-3 * v);
+  }
+  run.set_metrics(
+      {{tag + "wall_s", wall},
+       {tag + "unknowns", solver.num_dofs()},
+       {tag + "completed", r.completed},
+       {tag + "newton_iterations", r.newton_iterations},
+       {tag + "assembly_s_per_iteration", r.assembly_seconds / its},
+       {tag + "solve_s_per_factorization", r.solve_seconds / std::max(1, r.factorizations)}});
+}
+
 } // namespace
 
 void register_bench_command(CLI::App& app) {
@@ -280,14 +322,26 @@ void register_bench_command(CLI::App& app) {
   auto mech_problems = std::make_shared<std::vector<int>>(std::vector<int>{1, 2});
   CLI::App* mech = bench->add_subcommand(
       "mech", "nonlinear solid: Land 2015 problems with their load steps (100 and 10)");
-  mech->add_option("--problems", *mech_problems, "Land problems to time")
-      ->check(CLI::IsMember({1, 2, 3}));
-  mech_opts->add_to(*mech, false);
-  mech->callback([mech_opts, mech_problems] {
+  CLI::Option* problems_opt =
+      mech->add_option("--problems", *mech_problems, "Land problems to time (default 1 2)")
+          ->check(CLI::IsMember({1, 2, 3}));
+  auto mech_heart = std::make_shared<std::vector<std::string>>();
+  mech->add_option("--heart", *mech_heart,
+                   "also inflate the built-in heart's mechanics mesh at these model presets")
+      ->check(CLI::IsMember({"coarse", "default", "fine"}));
+  mech_opts->add_to(*mech);
+  mech->callback([mech_opts, mech_problems, mech_heart, problems_opt] {
     RunFolder run("bench-mech", mech_opts->out, command_line());
     std::printf("beatfield bench mech: %d OpenMP threads\n", omp_get_max_threads());
+    // With --heart alone, only the heart.
+    if (!mech_heart->empty() && problems_opt->count() == 0) mech_problems->clear();
     for (int problem : *mech_problems)
       bench_land(problem, problem == 1 ? 100 : problem == 2 ? 10 : 20, run);
+    for (const auto& preset : *mech_heart) {
+      CommandOptions o = *mech_opts;
+      o.sets.push_back("model.preset=" + preset);
+      bench_heart_mech(o.resolve(), run, mech_opts->quiet);
+    }
     run.finish("completed");
   });
 

@@ -6,8 +6,6 @@
 #include "data/heart_model.hpp"
 #include "mechanics/point_locator.hpp"
 #include "studies/em_mapping.hpp"
-#include "studies/model_cache.hpp"
-#include "studies/study_schema.hpp"
 #include "test_helpers.hpp"
 
 #include <Eigen/Geometry>
@@ -123,11 +121,7 @@ namespace beatfield {
 namespace {
 
 TEST(EmMapping, BuiltInCoarseModelMapsWithinASmallDistance) {
-  const data::HeartModel model =
-      cached_model(Config::resolve(study_schema(), "",
-                                   {"model.preset=coarse",
-                                    std::string("model.cache_dir=") + BEATFIELD_TEST_CACHE}),
-                   true);
+  const data::HeartModel& model = test::coarse_model();
   const QuadratureRule& rule = tet_quadrature(2);
   const TetMesh& mech = model.mechanics;
   Eigen::Matrix3Xd gauss(3, mech.num_cells() * rule.size());

@@ -8,8 +8,6 @@
 #include "data/imported_heart.hpp"
 #include "data/model_labels.hpp"
 #include "data/nearest_points.hpp"
-#include "studies/model_cache.hpp"
-#include "studies/study_schema.hpp"
 #include "test_helpers.hpp"
 
 #include <algorithm>
@@ -25,12 +23,7 @@ namespace {
 using namespace data;
 
 const HeartModel& coarse_model() {
-  static const HeartModel model =
-      cached_model(Config::resolve(study_schema(), "",
-                                   {"model.preset=coarse",
-                                    std::string("model.cache_dir=") + BEATFIELD_TEST_CACHE}),
-                   true);
-  return model;
+  return test::coarse_model();
 }
 
 BodyGeometry coarse_geometry() {

@@ -1,5 +1,8 @@
 #include "test_helpers.hpp"
 
+#include "studies/model_cache.hpp"
+#include "studies/study_schema.hpp"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -8,6 +11,15 @@
 #include <sstream>
 
 namespace beatfield::test {
+
+const data::HeartModel& coarse_model() {
+  static const data::HeartModel model =
+      cached_model(Config::resolve(study_schema(), "",
+                                   {"model.preset=coarse",
+                                    std::string("model.cache_dir=") + BEATFIELD_TEST_CACHE}),
+                   true);
+  return model;
+}
 
 ep::CellTrace rice_test_calcium(double peak_uM) {
   ep::CellTrace beat;

@@ -1,5 +1,6 @@
 #pragma once
 #include "core/tet_mesh.hpp"
+#include "data/heart_model.hpp"
 #include "ep/single_cell.hpp"
 
 #include <filesystem>
@@ -7,6 +8,10 @@
 #include <string>
 
 namespace beatfield::test {
+
+// The built-in model at the coarse preset, built once per test process (cached on disk under
+// BEATFIELD_TEST_CACHE across processes).
+const data::HeartModel& coarse_model();
 
 // A fresh empty folder under the system temp dir, unique per test.
 std::filesystem::path temp_dir(const std::string& name);
