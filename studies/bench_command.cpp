@@ -221,10 +221,14 @@ void bench_land(int problem, int steps, RunFolder& run) {
 
 // Passive inflation of the built-in heart's mechanics mesh to diastatic pressures (LV 7.3, RV
 // 6.5, atria 5 mmHg) in four load steps: the size of the coupled beat's solid problem.
-void bench_heart_mech(const Config& cfg, RunFolder& run, bool quiet) {
+void bench_heart_mech(const Config& cfg, const std::string& linear_solver, RunFolder& run,
+                      bool quiet) {
   const data::HeartModel model = cached_model(cfg, quiet);
   HeartSolid h = heart_solid(model);
-  SolidSolver solver(h.problem);
+  NewtonOptions newton;
+  newton.linear_solver = linear_solver;
+  newton.verbose = !quiet;
+  SolidSolver solver(h.problem, newton);
   const double mmHg = 0.133322, p_mmHg[4] = {7.3, 6.5, 5.0, 5.0}; // lv, rv, la, ra
   std::vector<double> v0;
   for (const auto& c : h.chambers)
@@ -326,11 +330,16 @@ void register_bench_command(CLI::App& app) {
       mech->add_option("--problems", *mech_problems, "Land problems to time (default 1 2)")
           ->check(CLI::IsMember({1, 2, 3}));
   auto mech_heart = std::make_shared<std::vector<std::string>>();
+  auto mech_solver = std::make_shared<std::string>("umfpack");
+  mech->add_option("--linear-solver", *mech_solver,
+                   "heart inflation: umfpack (full tangent) or symmetric (CHOLMOD LDL')")
+      ->check(CLI::IsMember({"umfpack", "symmetric"}))
+      ->capture_default_str();
   mech->add_option("--heart", *mech_heart,
                    "also inflate the built-in heart's mechanics mesh at these model presets")
       ->check(CLI::IsMember({"coarse", "default", "fine"}));
   mech_opts->add_to(*mech);
-  mech->callback([mech_opts, mech_problems, mech_heart, problems_opt] {
+  mech->callback([mech_opts, mech_problems, mech_heart, mech_solver, problems_opt] {
     RunFolder run("bench-mech", mech_opts->out, command_line());
     std::printf("beatfield bench mech: %d OpenMP threads\n", omp_get_max_threads());
     // With --heart alone, only the heart.
@@ -340,7 +349,7 @@ void register_bench_command(CLI::App& app) {
     for (const auto& preset : *mech_heart) {
       CommandOptions o = *mech_opts;
       o.sets.push_back("model.preset=" + preset);
-      bench_heart_mech(o.resolve(), run, mech_opts->quiet);
+      bench_heart_mech(o.resolve(), *mech_solver, run, mech_opts->quiet);
     }
     run.finish("completed");
   });
