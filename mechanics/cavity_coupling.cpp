@@ -91,13 +91,18 @@ CavityCirculationCoupling::StepReport CavityCirculationCoupling::step(double dt,
   };
   std::vector<double> p = p_, y_end;
   Eigen::VectorXd r, r_trial;
-  if (!residual(p, y_end, r)) return solid_.restore(start), rep;
+  auto fail = [&] { // back to the step's start
+    solid_.restore(start);
+    load_solid(p_);
+    return rep;
+  };
+  if (!residual(p, y_end, r)) return fail();
   if (compliance_.empty()) { // first step: finite-difference cavity compliance
     compliance_.assign(m, 0.0);
     for (int k = 0; k < m; ++k) {
       std::vector<double> q = p, y_q;
       q[k] += 0.5; // mmHg
-      if (!residual(q, y_q, r_trial)) return solid_.restore(start), rep;
+      if (!residual(q, y_q, r_trial)) return fail();
       const std::vector<double> v = fe_volumes();
       residual(p, y_end, r); // back at p
       compliance_[k] = std::max((v[k] - fe_volumes()[k]) / 0.5, 1e-6);
@@ -122,7 +127,7 @@ CavityCirculationCoupling::StepReport CavityCirculationCoupling::step(double dt,
     const Eigen::VectorXd dp = -J.partialPivLu().solve(r);
     const std::vector<double> v_before = fe_volumes();
     for (int k = 0; k < m; ++k) p[k] += dp[k];
-    if (!residual(p, y_end, r)) return solid_.restore(start), rep;
+    if (!residual(p, y_end, r)) return fail();
     // Secant update of each chamber's compliance from the FE volume change.
     const std::vector<double> v_after = fe_volumes();
     for (int k = 0; k < m; ++k)
@@ -132,9 +137,7 @@ CavityCirculationCoupling::StepReport CavityCirculationCoupling::step(double dt,
   if (!rep.converged) {
     rep.failure = "cavity pressures did not converge (volume mismatch " +
                   std::to_string(rep.volume_mismatch_mL) + " mL)";
-    solid_.restore(start);
-    load_solid(p_);
-    return rep;
+    return fail();
   }
   p_ = p, y_ = y_end, t_ += dt;
   return rep;
