@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <map>
+#include <set>
 
 namespace beatfield {
 namespace {
@@ -81,11 +82,14 @@ WholeHeartEp::WholeHeartEp(const data::HeartModel& model, const Config& cfg) {
   const auto& endo_layer = ep.point_data.at("endo_layer");
   const auto& apicobasal = ep.point_data.at("apicobasal");
   std::map<std::string, ep::IonicRegion> by_model;
+  std::set<std::string> in_ventricles; // models with ventricular nodes (gKs gradient)
   for (int i = 0; i < ep.num_points(); ++i) {
-    const std::string id = is_atrial(static_cast<int>(chamber(0, i))) ? atrial_id
+    const bool atrial = is_atrial(static_cast<int>(chamber(0, i)));
+    const std::string id = atrial                   ? atrial_id
                            : endo_layer(0, i) > 0.5 ? family_member(ventricular, "endo")
                                                     : epi_id;
     by_model[id].nodes.push_back(i);
+    if (!atrial) in_ventricles.insert(id);
   }
   std::vector<ep::IonicRegion> regions;
   const double shortening = cfg.get_double("ep.apex_apd_shortening");
@@ -97,7 +101,7 @@ WholeHeartEp::WholeHeartEp(const data::HeartModel& model, const Config& cfg) {
     prepace_beats_ = std::max(prepace_beats_, paced.beats);
     if (!paced.converged && paced.beats > 0) unconverged_.push_back(id);
     // gKs grows linearly from the base (apico-basal 1; atria lie there too) to the apex (0).
-    if (shortening > 0 && (id != atrial_id || atrial_setting == "ventricular")) {
+    if (shortening > 0 && in_ventricles.count(id)) {
       const double apex = apex_gks_factor(cfg, id);
       auto& f = region.scalings["gKs"];
       for (int i : region.nodes) f.push_back(1 + (apex - 1) * (1 - apicobasal(0, i)));
