@@ -58,8 +58,7 @@ double Land2017::tension_kPa(const double* y, double stretch) const {
 }
 
 void Land2017::rhs(const double* y, double cai, double stretch, double rate, double* dydt) const {
-  const Linear l = linear_rates(y, cai, stretch, rate);
-  for (int k = 0; k < kNumStates; ++k) dydt[k] = l.source[k] - l.sink[k] * y[k];
+  linear_rates(y, cai, stretch, rate).derivative(y, dydt);
 }
 
 void Land2017::step(int n, double dt, const double* cai, const double* stretch, const double* rate,
@@ -68,12 +67,8 @@ void Land2017::step(int n, double dt, const double* cai, const double* stretch, 
   for (int i = 0; i < n; ++i) {
     double y[kNumStates];
     for (int k = 0; k < kNumStates; ++k) y[k] = states[static_cast<size_t>(k) * n + i];
-    const Linear l = linear_rates(y, cai[i], stretch[i], rate[i]);
-    for (int k = 0; k < kNumStates; ++k) {
-      const double steady = l.source[k] / l.sink[k];
-      y[k] = steady + (y[k] - steady) * std::exp(-dt * l.sink[k]);
-      states[static_cast<size_t>(k) * n + i] = y[k];
-    }
+    linear_rates(y, cai[i], stretch[i], rate[i]).advance(y, dt);
+    for (int k = 0; k < kNumStates; ++k) states[static_cast<size_t>(k) * n + i] = y[k];
     tension[i] = tension_kPa(y, stretch[i]);
   }
 }

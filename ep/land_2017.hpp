@@ -33,10 +33,7 @@ public:
            double* dydt) const override;
   const Params& params() const { return p_; }
 
-  // Each state's equation as dy/dt = source - sink * y, from the other states.
-  struct Linear {
-    double source[kNumStates], sink[kNumStates];
-  };
+  using Linear = LinearRates<kNumStates>;
   Linear linear_rates(const double* y, double cai_mM, double stretch, double rate) const;
 
 private:

@@ -18,14 +18,6 @@ constexpr double kMaxExponent = 20;
 // strains relax at ~10 1/ms at 37 C and the rates depend steeply on them.
 constexpr double kMaxSubstepMs = 0.025, kStrainPerSubstep = 0.35;
 
-// Exact solution of dy/dt = source - sink y over h for frozen coefficients; finite as sink -> 0
-// (the N_NoXB switch has no sink without calcium).
-double exponential_update(double y, double source, double sink, double h) {
-  const double x = sink * h;
-  const double phi = x > 1e-8 ? -std::expm1(-x) / x : 1 - 0.5 * x;
-  return y * std::exp(-x) + source * h * phi;
-}
-
 } // namespace
 
 Rice2008::Rice2008(Params p) : p_(p) {
@@ -98,8 +90,7 @@ double Rice2008::tension_kPa(const double* y, double stretch) const {
 }
 
 void Rice2008::rhs(const double* y, double cai, double stretch, double rate, double* dydt) const {
-  const Linear l = linear_rates(y, cai, stretch, rate);
-  for (int k = 0; k < kNumStates; ++k) dydt[k] = l.source[k] - l.sink[k] * y[k];
+  linear_rates(y, cai, stretch, rate).derivative(y, dydt);
 }
 
 void Rice2008::step(int n, double dt, const double* cai, const double* stretch, const double* rate,
@@ -112,9 +103,7 @@ void Rice2008::step(int n, double dt, const double* cai, const double* stretch, 
     const int subs = static_cast<int>(std::ceil(std::max(dt / kMaxSubstepMs, moved) - 1e-9));
     const double h = dt / std::max(subs, 1);
     for (int s = 0; s < std::max(subs, 1); ++s) {
-      const Linear l = linear_rates(y, cai[i], stretch[i], rate[i]);
-      for (int k = 0; k < kNumStates; ++k)
-        y[k] = exponential_update(y[k], l.source[k], l.sink[k], h);
+      linear_rates(y, cai[i], stretch[i], rate[i]).advance(y, h);
     }
     for (int k = 0; k < kNumStates; ++k) states[static_cast<size_t>(k) * n + i] = y[k];
     tension[i] = tension_kPa(y, stretch[i]);

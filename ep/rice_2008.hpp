@@ -38,10 +38,7 @@ public:
   void rhs(const double* y, double cai_mM, double stretch, double stretch_rate_per_ms,
            double* dydt) const override;
 
-  // Each state's equation as dy/dt = source - sink * y, from the other states.
-  struct Linear {
-    double source[kNumStates], sink[kNumStates];
-  };
+  using Linear = LinearRates<kNumStates>;
   Linear linear_rates(const double* y, double cai_mM, double stretch, double rate) const;
 
 private:

@@ -1,4 +1,5 @@
 #pragma once
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -26,6 +27,23 @@ public:
   // Right-hand side of one cell for reference integrators.
   virtual void rhs(const double* y, double cai_mM, double stretch, double stretch_rate_per_ms,
                    double* dydt) const = 0;
+};
+
+// A tension model's equations at frozen inputs, each state's as dy/dt = source - sink * y with
+// source and sink from the other states: the form both models integrate exponentially.
+template <int N> struct LinearRates {
+  double source[N], sink[N];
+  void derivative(const double* y, double* dydt) const {
+    for (int k = 0; k < N; ++k) dydt[k] = source[k] - sink[k] * y[k];
+  }
+  // Every state advanced by h with its coefficients frozen (exact for each; finite as sink -> 0).
+  void advance(double* y, double h) const {
+    for (int k = 0; k < N; ++k) {
+      const double x = sink[k] * h;
+      const double phi = x > 1e-8 ? -std::expm1(-x) / x : 1 - 0.5 * x;
+      y[k] = y[k] * std::exp(-x) + source[k] * h * phi;
+    }
+  }
 };
 
 // Model ids: land2017, rice2008. Throws Error listing them for an unknown id.
