@@ -132,9 +132,14 @@ TetMesh make_box_mesh(double lx_mm, double ly_mm, double lz_mm, int nx, int ny, 
 
 TetMesh submesh(const TetMesh& mesh, const std::function<bool(int label)>& keep,
                 std::vector<int>* node_map) {
-  std::vector<int> new_index(mesh.num_points(), -1), old_index, cells;
+  std::vector<int> cells;
   for (int c = 0; c < mesh.num_cells(); ++c)
     if (keep(mesh.labels[c])) cells.push_back(c);
+  return submesh(mesh, cells, node_map);
+}
+
+TetMesh submesh(const TetMesh& mesh, const std::vector<int>& cells, std::vector<int>* node_map) {
+  std::vector<int> new_index(mesh.num_points(), -1), old_index;
   TetMesh out;
   out.cells.resize(mesh.nodes_per_cell(), static_cast<Eigen::Index>(cells.size()));
   for (size_t j = 0; j < cells.size(); ++j) {

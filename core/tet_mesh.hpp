@@ -39,6 +39,9 @@ TetMesh make_quadratic(const TetMesh& linear);
 // carried over. `node_map` (optional) receives, per new node, its index in `mesh`.
 TetMesh submesh(const TetMesh& mesh, const std::function<bool(int label)>& keep,
                 std::vector<int>* node_map = nullptr);
+// The same for the listed cells, in that order.
+TetMesh submesh(const TetMesh& mesh, const std::vector<int>& cells,
+                std::vector<int>* node_map = nullptr);
 
 // Checks a connectivity table (nodes_per_entity x entities) with its labels and fields against
 // the point count; throws FileError(source) naming the first bad entity or field.

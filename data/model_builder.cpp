@@ -156,7 +156,10 @@ MechanicsParts build_mechanics(const ModelGeometry& g, const ModelSettings& s) {
     auto add = [&](const std::string& name) {
       for (int k = 0; k < 6; ++k) sets[name].insert(faces.triangles(k, f));
     };
-    if (is_heart_solid(o) && w >= kLvBlood && w <= kRaBlood) cavity_faces[w].push_back(f);
+    // Cavity walls of the tissue that mechanics solves; where a vein's wall meets the blood
+    // of its atrium, the opening is closed by a lid.
+    if (is_heart_solid(o) && o != kVesselWall && w >= kLvBlood && w <= kRaBlood)
+      cavity_faces[w].push_back(f);
     if (w != -1) continue;
     const Eigen::Vector3d c = face_centroid(full.points, faces.triangles, f);
     if (o == kSurroundingTissue) {
@@ -234,7 +237,7 @@ std::string model_hash(const ModelSettings& s) {
   auto e = [&](const Ellipsoid& x) {
     o << x.centre.transpose() << ' ' << x.semi_axes.transpose() << ';';
   };
-  o << "beatfield-model-3;" << s.heart_mm << ' ' << s.blood_mm << ' ' << s.shell_size_mm << ' '
+  o << "beatfield-model-4;" << s.heart_mm << ' ' << s.blood_mm << ' ' << s.shell_size_mm << ' '
     << s.torso_mm << ' ' << s.mech_mm << ' ' << s.optimise_seconds << ';';
   e(g.heart.lv_endo), e(g.heart.rv_endo), e(g.heart.la_endo), e(g.heart.ra_endo);
   o << g.heart.lv_wall_mm << ' ' << g.heart.rv_wall_mm << ' ' << g.heart.valve_mm << ' '

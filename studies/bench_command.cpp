@@ -231,8 +231,7 @@ void bench_heart_mech(const Config& cfg, const std::string& linear_solver, RunFo
   SolidSolver solver(h.problem, newton);
   const double mmHg = 0.133322, p_mmHg[4] = {7.3, 6.5, 5.0, 5.0}; // lv, rv, la, ra
   std::vector<double> v0;
-  for (const auto& c : h.chambers)
-    v0.push_back(cavity_volume_mm3(c.cavity, model.mechanics.points));
+  for (const auto& c : h.chambers) v0.push_back(cavity_volume_mm3(c.cavity, h.problem.mesh.points));
   const auto t0 = std::chrono::steady_clock::now();
   const LoadPathReport r = solver.solve_load_path(
       [&](double s) {
@@ -245,9 +244,9 @@ void bench_heart_mech(const Config& cfg, const std::string& linear_solver, RunFo
   std::printf("  heart %s mechanics: %d P2 tets, %d unknowns, passive inflation in 4 steps: %.1f s "
               "wall (%s); %d Newton iterations, %d factorizations; %.2f s assembly per iteration, "
               "%.2f s per factorization and solve; min det F %.3f\n",
-              cfg.get_string("model.preset").c_str(), model.mechanics.num_cells(),
-              solver.num_dofs(), wall, r.completed ? "completed" : r.failure.c_str(),
-              r.newton_iterations, r.factorizations, r.assembly_seconds / its,
+              cfg.get_string("model.preset").c_str(), h.problem.mesh.num_cells(), solver.num_dofs(),
+              wall, r.completed ? "completed" : r.failure.c_str(), r.newton_iterations,
+              r.factorizations, r.assembly_seconds / its,
               r.solve_seconds / std::max(1, r.factorizations), solver.min_jacobian());
   for (size_t k = 0; k < h.chambers.size(); ++k) {
     const double v = cavity_volume_mm3(h.chambers[k].cavity, x);

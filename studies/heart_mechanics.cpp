@@ -1,18 +1,98 @@
 #include "studies/heart_mechanics.hpp"
 
 #include "core/error.hpp"
+#include "core/surface.hpp"
 #include "data/model_labels.hpp"
 #include "mechanics/material.hpp"
 
+#include <algorithm>
+#include <array>
+#include <functional>
+#include <map>
+#include <set>
+
 namespace beatfield {
+namespace {
+
+bool is_solved(int label) {
+  return data::is_heart_solid(label) && label != data::kVesselWall;
+}
+
+IndexMatrix renumbered(const IndexMatrix& ids, const std::vector<int>& new_of_old,
+                       const std::string& what) {
+  IndexMatrix out(ids.rows(), ids.cols());
+  for (Eigen::Index j = 0; j < ids.cols(); ++j)
+    for (Eigen::Index k = 0; k < ids.rows(); ++k) {
+      const int n = new_of_old[ids(k, j)];
+      if (n < 0)
+        throw Error("heart mechanics: " + what + " touches node " + std::to_string(ids(k, j)) +
+                    ", which is not in the cardiac tissue");
+      out(k, j) = n;
+    }
+  return out;
+}
+
+// Cells of the solved tissue that the held nodes keep in place: face-connected pieces (a piece
+// joined to the rest by an edge or a vertex only would hinge freely) that are the largest or
+// hold at least three vertices where a vessel joins them. Mesh_3 leaves a few such loose cells
+// of fat; without this their rigid motions make the tangent singular.
+std::vector<int> anchored_cells(const TetMesh& mesh) {
+  std::vector<int> cells, parent(mesh.num_cells());
+  std::vector<char> held(mesh.num_points(), 0);
+  for (int c = 0; c < mesh.num_cells(); ++c) {
+    parent[c] = c;
+    if (mesh.labels[c] == data::kVesselWall)
+      for (int k = 0; k < 4; ++k) held[mesh.cells(k, c)] = 1;
+  }
+  std::function<int(int)> root = [&](int a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  std::map<std::array<int, 3>, int> face_owner;
+  for (int c = 0; c < mesh.num_cells(); ++c) {
+    if (!is_solved(mesh.labels[c])) continue;
+    for (int skip = 0; skip < 4; ++skip) {
+      std::array<int, 3> f;
+      for (int k = 0, j = 0; k < 4; ++k)
+        if (k != skip) f[j++] = mesh.cells(k, c);
+      std::sort(f.begin(), f.end());
+      const auto [it, inserted] = face_owner.try_emplace(f, c);
+      if (!inserted) parent[root(c)] = root(it->second);
+    }
+  }
+  std::map<int, int> size;
+  std::map<int, std::set<int>> held_vertices;
+  for (int c = 0; c < mesh.num_cells(); ++c) {
+    if (!is_solved(mesh.labels[c])) continue;
+    ++size[root(c)];
+    for (int k = 0; k < 4; ++k)
+      if (held[mesh.cells(k, c)]) held_vertices[root(c)].insert(mesh.cells(k, c));
+  }
+  int largest = -1;
+  for (const auto& [r, n] : size)
+    if (largest < 0 || n > size[largest]) largest = r;
+  for (int c = 0; c < mesh.num_cells(); ++c)
+    if (is_solved(mesh.labels[c]) && (root(c) == largest || held_vertices[root(c)].size() >= 3))
+      cells.push_back(c);
+  return cells;
+}
+
+} // namespace
 
 HeartSolid heart_solid(const data::HeartModel& model) {
   using C = mechanics::ClosedLoopCirculation;
   HeartSolid h;
   SolidProblem& p = h.problem;
-  const TetMesh& mesh = model.mechanics;
-  if (mesh.order() != 2) throw Error("heart mechanics: the model's mechanics mesh is not P2");
-  p.mesh = mesh;
+  const TetMesh& full = model.mechanics;
+  if (full.order() != 2) throw Error("heart mechanics: the model's mechanics mesh is not P2");
+  const std::vector<int> cells = anchored_cells(full);
+  p.mesh = submesh(full, cells, &h.model_node);
+  std::vector<char> solved(full.num_cells(), 0);
+  for (int c : cells) solved[c] = 1;
+  if (p.mesh.num_cells() == 0) throw Error("heart mechanics: the mechanics mesh has no heart");
+  std::vector<int> new_of_old(full.num_points(), -1);
+  for (size_t i = 0; i < h.model_node.size(); ++i) new_of_old[h.model_node[i]] = int(i);
+
   const auto myocardium =
       std::shared_ptr<const HyperelasticLaw>(make_law("usyk", {}, "heart myocardium"));
   auto neo = [](double mu) {
@@ -22,31 +102,76 @@ HeartSolid heart_solid(const data::HeartModel& model) {
   for (int l : {data::kLvMyocardium, data::kRvMyocardium, data::kLaMyocardium, data::kRaMyocardium})
     p.materials[l] = {myocardium, 1000};
   p.materials[data::kValvePlane] = {neo(50), 1000};
-  p.materials[data::kVesselWall] = {neo(50), 1000};
   p.materials[data::kEpicardialFat] = {neo(2), 1000};
-  p.materials[data::kSurroundingTissue] = {neo(5), 1000};
-  for (int c = 0; c < mesh.num_cells(); ++c)
-    if (!p.materials.count(mesh.labels[c]))
-      throw Error("heart mechanics: no material for label " + std::to_string(mesh.labels[c]) +
-                  " (cell " + std::to_string(c) + ")");
-  const Eigen::Matrix3Xd f = mesh.cell_data.at("fibre"), s = mesh.cell_data.at("sheet"),
-                         n = mesh.cell_data.at("normal");
+  const Eigen::Matrix3Xd f = p.mesh.cell_data.at("fibre"), s = p.mesh.cell_data.at("sheet"),
+                         n = p.mesh.cell_data.at("normal");
   p.frame = [f, s, n](int cell, const Eigen::Vector3d&) {
     Eigen::Matrix3d R;
     R.col(0) = f.col(cell).normalized(), R.col(1) = s.col(cell).normalized(),
     R.col(2) = n.col(cell).normalized();
     return R;
   };
-  p.dirichlet.push_back({model.node_sets.at("dirichlet"), {true, true, true}});
+
+  // Held: nodes the solved tissue shares with the vessel walls.
+  std::set<int> held;
+  for (int c = 0; c < full.num_cells(); ++c)
+    if (full.labels[c] == data::kVesselWall)
+      for (int k = 0; k < full.cells.rows(); ++k)
+        if (const int m = new_of_old[full.cells(k, c)]; m >= 0) held.insert(m);
+  if (held.empty())
+    throw Error("heart mechanics: no vessel joins the heart, nothing holds it in place");
+  p.dirichlet.push_back({std::vector<int>(held.begin(), held.end()), {true, true, true}});
+
   const std::pair<const char*, C::Chamber> names[] = {
       {"lv", C::LV}, {"rv", C::RV}, {"la", C::LA}, {"ra", C::RA}};
   for (const auto& [name, chamber] : names) {
     const data::Cavity& cavity = model.cavity(name);
+    const std::string what = std::string("the ") + name + " cavity";
+    const IndexMatrix wall = renumbered(cavity.wall, new_of_old, what);
+    std::vector<IndexMatrix> rims;
+    for (const auto& r : cavity.lid_rims) rims.push_back(renumbered(r, new_of_old, what));
     // The cavity wall points out of the blood; the load acts on the solid's endocardium.
-    p.pressure_surfaces.push_back({reversed_triangles(cavity.wall), std::string(name)});
-    h.chambers.push_back({chamber, close_cavity(cavity.wall, mesh.num_points(), cavity.lid_rims),
+    p.pressure_surfaces.push_back({reversed_triangles(wall), std::string(name)});
+    h.chambers.push_back({chamber, close_cavity(wall, p.mesh.num_points(), rims),
                           static_cast<int>(p.pressure_surfaces.size()) - 1});
   }
+
+  // The sac (shell faces on the pericardium node set) and the epicardium facing it.
+  const LabelledFaces faces = extract_labelled_faces(full);
+  std::vector<char> on_sac(full.num_points(), 0), on_epi(full.num_points(), 0);
+  for (int i : model.node_sets.at("pericardium")) on_sac[i] = 1;
+  for (int i : model.node_sets.at("epicardium")) on_epi[i] = 1;
+  auto all_on = [&faces](const std::vector<char>& set, int f) {
+    return set[faces.triangles(0, f)] && set[faces.triangles(1, f)] && set[faces.triangles(2, f)];
+  };
+  std::vector<int> sac_node(full.num_points(), -1), sac_of;
+  std::vector<Eigen::Index> sac_faces, epi_faces;
+  for (int f = 0; f < faces.size(); ++f) {
+    if (faces.neighbour_label[f] != -1) continue;
+    const int o = faces.owner_label[f];
+    if (o == data::kSurroundingTissue && all_on(on_sac, f))
+      sac_faces.push_back(f);
+    else if (solved[faces.owner_cell[f]] && all_on(on_epi, f))
+      epi_faces.push_back(f);
+  }
+  h.sac_triangles.resize(3, static_cast<Eigen::Index>(sac_faces.size()));
+  for (size_t j = 0; j < sac_faces.size(); ++j)
+    for (int k = 0; k < 3; ++k) {
+      // Shell faces point out of the shell, into the pericardial space: towards the heart.
+      int& s_id = sac_node[faces.triangles(k, sac_faces[j])];
+      if (s_id < 0) {
+        s_id = static_cast<int>(sac_of.size());
+        sac_of.push_back(faces.triangles(k, sac_faces[j]));
+      }
+      h.sac_triangles(k, static_cast<Eigen::Index>(j)) = s_id;
+    }
+  h.sac_points_mm.resize(3, static_cast<Eigen::Index>(sac_of.size()));
+  for (size_t i = 0; i < sac_of.size(); ++i)
+    h.sac_points_mm.col(static_cast<Eigen::Index>(i)) = full.points.col(sac_of[i]);
+  IndexMatrix epi(6, static_cast<Eigen::Index>(epi_faces.size()));
+  for (size_t j = 0; j < epi_faces.size(); ++j)
+    epi.col(static_cast<Eigen::Index>(j)) = faces.triangles.col(epi_faces[j]);
+  h.epicardium = renumbered(epi, new_of_old, "the epicardium");
   return h;
 }
 

@@ -7,13 +7,21 @@
 
 namespace beatfield {
 
-// The solid of a heart model's mechanics mesh: Usyk 2000 myocardium (Gurev 2015 parameters) in
-// the fibre/sheet/normal frame of each cell, neo-Hookean valves and vessel walls (50 kPa), fat
-// (2 kPa) and surrounding tissue (5 kPa), the Dirichlet node set held, a pressure surface per
-// cavity (its endocardium) and the four closed cavities as FE chambers (LV, RV, LA, RA).
+// The solid of a heart model's mechanics mesh, solved on the cardiac tissue alone: myocardium
+// (Usyk 2000 with Gurev 2015 parameters in each cell's fibre/sheet/normal frame), valves and
+// annulus (neo-Hookean 50 kPa) and epicardial fat (2 kPa). The vessel stubs and the surrounding
+// shell are not solved: the nodes where the vessels join the heart are held (the great vessels
+// tether the heart), and the shell's inner surface is the fixed pericardial obstacle. A pressure
+// surface per cavity (its endocardium) and the four closed cavities as FE chambers (LV, RV, LA,
+// RA).
 struct HeartSolid {
   SolidProblem problem;
   std::vector<mechanics::FeChamber> chambers;
+  std::vector<int> model_node; // solid node -> node of the model's mechanics mesh
+  // The pericardial sac: inner surface of the shell, 3-node triangles facing the heart.
+  Eigen::Matrix3Xd sac_points_mm;
+  IndexMatrix sac_triangles;
+  IndexMatrix epicardium; // 6-node triangles of the solid facing the sac (solid node ids)
 };
 HeartSolid heart_solid(const data::HeartModel& model);
 

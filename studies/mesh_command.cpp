@@ -42,8 +42,10 @@ void info_tets(const std::filesystem::path& file, bool quadratic, RunFolder& run
   const MeshQuality q = mesh_quality(m);
   std::printf("%s: P%d tet mesh, %d points, %d cells\n", file.string().c_str(), m.order(),
               m.num_points(), m.num_cells());
+  std::map<int, int> cells_of;
+  for (int label : m.labels) ++cells_of[label];
   for (const auto& [label, v] : volume_per_label(m)) {
-    std::printf("  label %d: volume %.6g mm^3\n", label, v);
+    std::printf("  label %d: %d cells, volume %.6g mm^3\n", label, cells_of[label], v);
     run.set_metric("volume_label_" + std::to_string(label) + "_mm3", v);
   }
   std::printf("  min dihedral %.3f deg (mean %.3f), min radius ratio %.4f (mean %.4f), inverted "

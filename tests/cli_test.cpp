@@ -215,7 +215,7 @@ TEST(Cli, ModelBuildWritesMeshesPreviewAndMetrics) {
   EXPECT_GT(m["mech_nodes"].get<int>(), m["mech_tets"].get<int>()); // P2: more nodes than tets
   EXPECT_GT(m["conductor_nodes"].get<int>(), m["ep_nodes"].get<int>());
   EXPECT_GT(m["min_dihedral_deg"].get<double>(), 0.5);
-  EXPECT_EQ(m["la_openings"].get<int>(), 4);
+  EXPECT_EQ(m["la_openings"].get<int>(), 3); // the left veins share an ostium (model_test)
 }
 
 TEST(Cli, ModelImportOfTheStrocchiHeartGivesAValidModel) {

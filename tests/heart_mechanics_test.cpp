@@ -1,5 +1,6 @@
 // The built-in heart's solid: materials everywhere, the four cavities closed by lids agreeing
 // with the model's own cavity volumes, and pressure surfaces facing the blood.
+#include "data/model_labels.hpp"
 #include "mechanics/cavity_volume.hpp"
 #include "studies/heart_mechanics.hpp"
 
@@ -16,17 +17,27 @@ TEST(HeartMechanics, CoarseModelSolidHasClosedCavitiesAndInwardLoads) {
   ASSERT_EQ(h.chambers.size(), 4u);
   ASSERT_EQ(h.problem.pressure_surfaces.size(), 4u);
   EXPECT_FALSE(h.problem.dirichlet.at(0).nodes.empty());
-  const Eigen::Matrix3Xd& X = model.mechanics.points;
+  // Solved: cardiac tissue without vessel walls and shell; every solid node maps to a model node
+  // at the same place.
+  for (int label : h.problem.mesh.labels) {
+    EXPECT_TRUE(data::is_heart_solid(label) && label != data::kVesselWall) << label;
+    if (!(data::is_heart_solid(label) && label != data::kVesselWall)) break;
+  }
+  ASSERT_EQ(h.model_node.size(), size_t(h.problem.mesh.num_points()));
+  for (size_t i = 0; i < h.model_node.size(); i += 97)
+    EXPECT_EQ(
+        (model.mechanics.points.col(h.model_node[i]) - h.problem.mesh.points.col(int(i))).norm(),
+        0.0);
+  const Eigen::Matrix3Xd& X = h.problem.mesh.points;
   for (size_t k = 0; k < h.chambers.size(); ++k) {
     const std::string& name = h.problem.pressure_surfaces[k].name;
     // Quadratic cavity with fan lids against the model's flat-triangle closure: the same blood.
     const double v = cavity_volume_mm3(h.chambers[k].cavity, X);
-    const double v_model = model.cavity(name).volume_mm3(X);
+    const double v_model = model.cavity(name).volume_mm3(model.mechanics.points);
     std::printf("%s: fan-lid cavity %.1f mL, model closure %.1f mL\n", name.c_str(), 1e-3 * v,
                 1e-3 * v_model);
-    // Known defect (see the session notes): the LA's quadratic closure gives 38.7 mL where the
-    // model's flat closure through the same nodes gives 66.3 mL on the coarse model.
-    if (name != "la") EXPECT_NEAR(v / v_model, 1, 0.02) << name;
+    // (The LA once gave 38.7 mL against 66.3: vein-wall faces in its wall opened the closure.)
+    EXPECT_NEAR(v / v_model, 1, 0.02) << name;
     // The load surface faces the blood: a closed surface's 1/3 int x.n da is minus the volume
     // over the wall part when the normals point into the cavity, so the wall integral of the
     // reversed triangles is negative relative to the cavity's centroid.
@@ -41,9 +52,28 @@ TEST(HeartMechanics, CoarseModelSolidHasClosedCavitiesAndInwardLoads) {
     }
     EXPECT_LT(flux, 0) << name << ": the pressure surface must face into the cavity";
   }
+  // The sac faces the heart: from every sac triangle the normal points to the epicardium, so the
+  // nearest epicardial node lies on the normal's side.
+  ASSERT_GT(h.sac_triangles.cols(), 100);
+  ASSERT_GT(h.epicardium.cols(), 100);
+  int facing = 0;
+  for (Eigen::Index j = 0; j < h.sac_triangles.cols(); ++j) {
+    const Eigen::Vector3d a = h.sac_points_mm.col(h.sac_triangles(0, j)),
+                          b = h.sac_points_mm.col(h.sac_triangles(1, j)),
+                          c = h.sac_points_mm.col(h.sac_triangles(2, j));
+    const Eigen::Vector3d centre = (a + b + c) / 3, normal = (b - a).cross(c - a);
+    double best = 1e300;
+    Eigen::Vector3d nearest;
+    for (Eigen::Index e = 0; e < h.epicardium.cols(); ++e) {
+      const Eigen::Vector3d y = X.col(h.epicardium(0, e));
+      if ((y - centre).squaredNorm() < best) best = (y - centre).squaredNorm(), nearest = y;
+    }
+    facing += (nearest - centre).dot(normal) > 0;
+  }
+  EXPECT_GT(facing, 0.95 * h.sac_triangles.cols());
   // A solver builds on it (surfaces are faces of the mesh, every label has a material).
   const SolidSolver solver(h.problem);
-  EXPECT_GT(solver.num_dofs(), 100000);
+  EXPECT_EQ(solver.num_dofs(), 4 * h.problem.mesh.num_points());
 }
 
 } // namespace

@@ -202,7 +202,9 @@ TEST(BuiltInModel, ElectrodesLieOnTheBodySurfaceInAnatomicalOrder) {
 
 TEST(BuiltInModel, CavitiesAreClosedAndNodeSetsAreComplete) {
   const HeartModel& m = coarse_model();
-  const std::map<std::string, size_t> openings = {{"lv", 0}, {"rv", 0}, {"la", 4}, {"ra", 2}};
+  // The left pulmonary veins leave the LA from one root, so they share an ostium (a common left
+  // ostium, an anatomical variant): three LA openings for four veins; the RA has the two cavae.
+  const std::map<std::string, size_t> openings = {{"lv", 0}, {"rv", 0}, {"la", 3}, {"ra", 2}};
   for (const auto& c : m.cavities) {
     EXPECT_EQ(c.lid_rims.size(), openings.at(c.name)) << c.name;
     // A closed, consistently oriented 2-cycle (what makes the divergence-theorem volume exact):
