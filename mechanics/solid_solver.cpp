@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <omp.h>
+#include <unsupported/Eigen/IterativeSolvers>
 
 namespace beatfield {
 
@@ -89,11 +90,14 @@ SolidSolver::SolidSolver(SolidProblem problem, NewtonOptions options)
     add_robin_matrices(mesh, r, triangle_owners(mesh, r.surface.triangles, r.surface.name),
                        pattern_, robin_stiffness_, robin_damping_);
   u_ = Eigen::VectorXd::Zero(num_dofs());
-  if (options_.linear_solver != "symmetric" && options_.linear_solver != "umfpack")
-    throw Error("mechanics: linear solver must be 'symmetric' or 'umfpack' (got '" +
-                options_.linear_solver + "')");
+  const std::string& ls = options_.linear_solver;
+  if (ls != "symmetric" && ls != "umfpack" && ls != "block")
+    throw Error("mechanics: linear solver must be 'block', 'symmetric' or 'umfpack' (got '" + ls +
+                "')");
   umfpack_ = make_linear_solver({"umfpack"});
-  cholmod_ = make_linear_solver({"ldlt"});
+  cholmod_ = make_linear_solver({ls == "block" ? "cholmod" : "ldlt"});
+  for (int i = 0; i < num_dofs(); ++i)
+    (i % kSolidDofs == 3 && !fixed_[i] ? pressure_dofs_ : other_dofs_).push_back(i);
 }
 
 SolidSolver::~SolidSolver() = default;
@@ -323,34 +327,65 @@ SolidSolver::newton(const std::function<bool(const Eigen::VectorXd&, bool, Evalu
                     std::to_string(r) + " mN)";
       return rep;
     }
-    // A factorization from an earlier iteration (or step) is tried first; its step is kept only
-    // if it contracts the residual enough, otherwise the current tangent is factorized.
-    const bool stale = factorized_ && options_.reuse_factorization && !refactorize_;
-    const auto t0 = Clock::now();
-    try {
-      if (!stale) {
-        factorize(ev.tangent);
-        ++rep.factorizations;
+    if (options_.linear_solver == "block") {
+      // The exact Newton step by GMRES on the full tangent, preconditioned by the block
+      // factorization of this or an earlier tangent; refactorized when the iterations grow (the
+      // factorization went stale) or do not converge.
+      const auto t0 = Clock::now();
+      int krylov = -1;
+      try {
+        const bool fresh = !factorized_ || refactorize_ || !options_.reuse_factorization;
+        if (fresh) {
+          factorize(ev.tangent);
+          ++rep.factorizations;
+        }
+        krylov = preconditioned_solve(ev.tangent, -ev.residual, du);
+        if (krylov < 0 && !fresh) {
+          factorize(ev.tangent);
+          ++rep.factorizations;
+          krylov = preconditioned_solve(ev.tangent, -ev.residual, du);
+        }
+      } catch (const Error& e) {
+        rep.failure = std::string("linear solve failed: ") + e.what();
+        return rep;
       }
-      solve_factorized(-ev.residual, du);
-    } catch (const Error& e) {
-      rep.failure = std::string("linear solve failed: ") + e.what();
-      return rep;
-    }
-    rep.solve_seconds += seconds_since(t0);
-    if (stale) {
-      const Eigen::VectorXd trial_u = u + du;
-      if (evaluate_timed(trial_u, trial) &&
-          trial.residual.norm() < options_.reuse_contraction * r) {
-        u = trial_u;
-        std::swap(ev, trial);
-        r = ev.residual.norm();
-      } else {
-        refactorize_ = true;
+      rep.solve_seconds += seconds_since(t0);
+      if (krylov < 0) {
+        rep.failure = "GMRES did not converge with a fresh block factorization";
+        return rep;
       }
-      continue;
+      rep.krylov_iterations += krylov;
+      refactorize_ = krylov > options_.max_krylov_iterations / 4;
+    } else {
+      // A factorization from an earlier iteration (or step) is tried first; its step is kept only
+      // if it contracts the residual enough, otherwise the current tangent is factorized.
+      const bool stale = factorized_ && options_.reuse_factorization && !refactorize_;
+      const auto t0 = Clock::now();
+      try {
+        if (!stale) {
+          factorize(ev.tangent);
+          ++rep.factorizations;
+        }
+        solve_factorized(-ev.residual, du);
+      } catch (const Error& e) {
+        rep.failure = std::string("linear solve failed: ") + e.what();
+        return rep;
+      }
+      rep.solve_seconds += seconds_since(t0);
+      if (stale) {
+        const Eigen::VectorXd trial_u = u + du;
+        if (evaluate_timed(trial_u, trial) &&
+            trial.residual.norm() < options_.reuse_contraction * r) {
+          u = trial_u;
+          std::swap(ev, trial);
+          r = ev.residual.norm();
+        } else {
+          refactorize_ = true;
+        }
+        continue;
+      }
+      refactorize_ = false;
     }
-    refactorize_ = false;
     // Backtracking on the residual norm; an inverting step always halves.
     bool accepted = false;
     double alpha = 1.0;
@@ -374,9 +409,102 @@ SolidSolver::newton(const std::function<bool(const Eigen::VectorXd&, bool, Evalu
   }
 }
 
+namespace {
+// Rows `rows` and columns `cols` of K.
+SparseMatrix block(const SparseMatrix& K, const std::vector<int>& rows,
+                   const std::vector<int>& cols) {
+  std::vector<int> row_of(K.rows(), -1), col_of(K.cols(), -1);
+  for (size_t i = 0; i < rows.size(); ++i) row_of[rows[i]] = static_cast<int>(i);
+  for (size_t j = 0; j < cols.size(); ++j) col_of[cols[j]] = static_cast<int>(j);
+  std::vector<Eigen::Triplet<double>> t;
+  for (int j = 0; j < K.outerSize(); ++j)
+    if (col_of[j] >= 0)
+      for (SparseMatrix::InnerIterator it(K, j); it; ++it)
+        if (row_of[it.row()] >= 0) t.emplace_back(row_of[it.row()], col_of[j], it.value());
+  SparseMatrix B(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(cols.size()));
+  B.setFromTriplets(t.begin(), t.end());
+  return B;
+}
+} // namespace
+
+// Preconditioner of the saddle point [A B'; B -C] (A: displacements and fixed pressures, C: the
+// free vertex pressures' mass over kappa): the exact solve of the same system with C lumped to its
+// row sums D, by eliminating the pressure: (A + B' D^-1 B) z_u = r_u + B' D^-1 r_p, then
+// z_p = D^-1 (B z_u - r_p). A alone is singular for dilatations (the isochoric law does not see
+// them); with B' D^-1 B, the volumetric penalty, the matrix is positive definite near a stable
+// equilibrium and CHOLMOD's supernodal Cholesky factorizes its symmetric part.
+void SolidSolver::factorize_blocks(const SparseMatrix& K) {
+  coupling_ = block(K, pressure_dofs_, other_dofs_);
+  const SparseMatrix C = block(K, pressure_dofs_, pressure_dofs_);
+  lumped_inverse_ = (-(C * Eigen::VectorXd::Ones(C.cols()))).cwiseInverse();
+  const SparseMatrix Bt = coupling_.transpose();
+  const SparseMatrix A = block(K, other_dofs_, other_dofs_);
+  const SparseMatrix At = A.transpose();
+  const SparseMatrix penalty = Bt * lumped_inverse_.asDiagonal() * coupling_;
+  const SparseMatrix augmented = 0.5 * (A + At) + penalty;
+  if (!cholmod_analysed_) cholmod_->analyze(augmented);
+  cholmod_analysed_ = true;
+  cholmod_->factorize(augmented);
+}
+
+void SolidSolver::apply_block_preconditioner(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+  Eigen::VectorXd r_u(other_dofs_.size()), r_p(pressure_dofs_.size()), z_u;
+  for (size_t i = 0; i < other_dofs_.size(); ++i) r_u[Eigen::Index(i)] = r[other_dofs_[i]];
+  for (size_t i = 0; i < pressure_dofs_.size(); ++i) r_p[Eigen::Index(i)] = r[pressure_dofs_[i]];
+  r_u += coupling_.transpose() * lumped_inverse_.cwiseProduct(r_p);
+  cholmod_->solve(r_u, z_u);
+  const Eigen::VectorXd z_p = lumped_inverse_.cwiseProduct(coupling_ * z_u - r_p);
+  z.resize(r.size());
+  for (size_t i = 0; i < other_dofs_.size(); ++i) z[other_dofs_[i]] = z_u[Eigen::Index(i)];
+  for (size_t i = 0; i < pressure_dofs_.size(); ++i) z[pressure_dofs_[i]] = z_p[Eigen::Index(i)];
+}
+
+namespace {
+// The solver's factorization as the preconditioner of an Eigen iterative solver.
+struct HeldPreconditioner {
+  std::function<void(const Eigen::VectorXd&, Eigen::VectorXd&)> apply;
+  template <class M> HeldPreconditioner& analyzePattern(const M&) { return *this; }
+  template <class M> HeldPreconditioner& factorize(const M&) { return *this; }
+  template <class M> HeldPreconditioner& compute(const M&) { return *this; }
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
+    Eigen::VectorXd x;
+    apply(b, x);
+    return x;
+  }
+  Eigen::ComputationInfo info() const { return Eigen::Success; }
+};
+} // namespace
+
+int SolidSolver::preconditioned_solve(const SparseMatrix& K, const Eigen::VectorXd& rhs,
+                                      Eigen::VectorXd& du) {
+  Eigen::GMRES<SparseMatrix, HeldPreconditioner> gmres;
+  gmres.preconditioner().apply = [this](const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+    if (use_cholmod_)
+      apply_block_preconditioner(b, x);
+    else
+      umfpack_->solve(b, x);
+  };
+  gmres.set_restart(options_.max_krylov_iterations);
+  gmres.setTolerance(options_.krylov_tolerance);
+  gmres.setMaxIterations(options_.max_krylov_iterations);
+  gmres.compute(K);
+  du = gmres.solve(rhs);
+  return gmres.info() == Eigen::Success && du.allFinite() ? static_cast<int>(gmres.iterations())
+                                                          : -1;
+}
+
 void SolidSolver::factorize(const SparseMatrix& K) {
   factorized_ = false;
   use_cholmod_ = false;
+  if (options_.linear_solver == "block") {
+    try {
+      factorize_blocks(K);
+      use_cholmod_ = factorized_ = true;
+      return;
+    } catch (const Error&) {
+      // the displacement block is not positive definite: the full tangent below
+    }
+  }
   if (options_.linear_solver == "symmetric") {
     const SparseMatrix Kt = K.transpose();
     const SparseMatrix Ks = 0.5 * (K + Kt);
@@ -418,6 +546,7 @@ LoadPathReport SolidSolver::solve_load_path(const std::function<void(double)>& s
     const NewtonReport r = solve_equilibrium();
     rep.newton_iterations += r.iterations;
     rep.factorizations += r.factorizations;
+    rep.krylov_iterations += r.krylov_iterations;
     rep.assembly_seconds += r.assembly_seconds;
     rep.solve_seconds += r.solve_seconds;
     return r;

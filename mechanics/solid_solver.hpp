@@ -25,14 +25,21 @@ struct NewtonOptions {
   double reuse_contraction = 0.25;
   // "symmetric": CHOLMOD LDL' of the symmetric part of the (saddle-point) tangent, exact when the
   // pressure loads are conservative (e.g. surfaces with fixed rims), otherwise a modified Newton;
-  // UMFPACK on the full tangent if a zero pivot appears. "umfpack": always the full tangent.
+  // UMFPACK on the full tangent if a zero pivot appears. "block": GMRES on the full tangent,
+  // preconditioned by a CHOLMOD supernodal Cholesky factor of the tangent with the pressure
+  // mass lumped and eliminated (UMFPACK's LU of the full tangent when that is not positive
+  // definite). "umfpack": always the full tangent.
   std::string linear_solver = "umfpack";
+  // "block": GMRES relative tolerance and iteration cap (a quarter of the cap used makes the next
+  // Newton iteration refactorize).
+  double krylov_tolerance = 1e-8;
+  int max_krylov_iterations = 200;
   bool verbose = false; // one line per Newton iteration on stderr
 };
 
 struct NewtonReport {
   bool converged = false;
-  int iterations = 0, factorizations = 0;
+  int iterations = 0, factorizations = 0, krylov_iterations = 0;
   double residual_norm = 0;
   std::string failure; // why it stopped, when not converged
   double assembly_seconds = 0, solve_seconds = 0;
@@ -41,7 +48,7 @@ struct NewtonReport {
 struct LoadPathReport {
   bool completed = false;
   double reached = 0; // load factor reached (1 when completed)
-  int increments = 0, newton_iterations = 0, factorizations = 0, cuts = 0;
+  int increments = 0, newton_iterations = 0, factorizations = 0, cuts = 0, krylov_iterations = 0;
   double assembly_seconds = 0, solve_seconds = 0;
   std::string failure;
 };
@@ -150,7 +157,14 @@ private:
   bool factorized_ = false, use_cholmod_ = false, refactorize_ = false;
   void factorize(const SparseMatrix& K);
   void solve_factorized(const Eigen::VectorXd& rhs, Eigen::VectorXd& du);
-  Eigen::VectorXd u_; // state: kSolidDofs per node
+  // "block": the preconditioner's parts, its application, and GMRES with it (iterations, or -1).
+  void factorize_blocks(const SparseMatrix& K);
+  void apply_block_preconditioner(const Eigen::VectorXd& r, Eigen::VectorXd& z);
+  int preconditioned_solve(const SparseMatrix& K, const Eigen::VectorXd& rhs, Eigen::VectorXd& du);
+  std::vector<int> pressure_dofs_, other_dofs_; // free vertex pressures; the rest
+  SparseMatrix coupling_;                       // pressure rows, other columns
+  Eigen::VectorXd lumped_inverse_;              // 1 / row sums of the pressure block
+  Eigen::VectorXd u_;                           // state: kSolidDofs per node
   Eigen::Matrix3Xd positions(const Eigen::VectorXd& state) const;
   // Dynamics
   bool dynamic_ = false;

@@ -189,11 +189,13 @@ void bench_heart_forward(const Config& cfg, RunFolder& run, bool quiet) {
 
 // One Land et al. 2015 problem with its load steps: Newton iterations per step and the cost of
 // one iteration split into assembly and linear solve.
-void bench_land(int problem, int steps, RunFolder& run) {
+void bench_land(int problem, int steps, const std::string& linear_solver, RunFolder& run) {
   // Refine 2 for the ellipsoids: 7,200 tets, the size of the CardioMechanics reference mesh.
   const LandProblem p =
       make_land_problem(problem, problem == 1 ? 1 : 2, 1000.0 * (problem == 2 ? 10.0 : 2.0));
-  SolidSolver solver(p.solid);
+  NewtonOptions newton;
+  newton.linear_solver = linear_solver;
+  SolidSolver solver(p.solid, newton);
   const auto t0 = std::chrono::steady_clock::now();
   const LoadPathReport r = solver.solve_load_path(
       [&](double s) {
@@ -205,16 +207,17 @@ void bench_land(int problem, int steps, RunFolder& run) {
   const double its = std::max(1, r.newton_iterations);
   std::printf("  Land problem %d: %d P2 tets, %d unknowns, %d load steps: %.1f s wall; %.2f Newton "
               "iterations and %.2f factorizations per step; %.3f s assembly per iteration, %.3f s "
-              "per factorization and solve%s\n",
+              "per factorization and solve, %.1f GMRES iterations per Newton iteration (%s)%s\n",
               problem, p.solid.mesh.num_cells(), solver.num_dofs(), steps, wall,
               r.newton_iterations / double(std::max(1, r.increments)),
               r.factorizations / double(std::max(1, r.increments)), r.assembly_seconds / its,
-              r.solve_seconds / std::max(1, r.factorizations),
-              r.completed ? "" : " (did not complete)");
+              r.solve_seconds / std::max(1, r.factorizations), r.krylov_iterations / its,
+              linear_solver.c_str(), r.completed ? "" : " (did not complete)");
   const std::string tag = "land" + std::to_string(problem) + "_";
   run.set_metrics({{tag + "wall_s", wall},
                    {tag + "newton_iterations", r.newton_iterations},
                    {tag + "factorizations", r.factorizations},
+                   {tag + "krylov_iterations", r.krylov_iterations},
                    {tag + "assembly_s_per_iteration", r.assembly_seconds / its},
                    {tag + "solve_s_per_iteration", r.solve_seconds / its}});
 }
@@ -331,8 +334,9 @@ void register_bench_command(CLI::App& app) {
   auto mech_heart = std::make_shared<std::vector<std::string>>();
   auto mech_solver = std::make_shared<std::string>("umfpack");
   mech->add_option("--linear-solver", *mech_solver,
-                   "heart inflation: umfpack (full tangent) or symmetric (CHOLMOD LDL')")
-      ->check(CLI::IsMember({"umfpack", "symmetric"}))
+                   "umfpack (full tangent), block (GMRES with a CHOLMOD Cholesky preconditioner) "
+                   "or symmetric (CHOLMOD LDL')")
+      ->check(CLI::IsMember({"umfpack", "block", "symmetric"}))
       ->capture_default_str();
   mech->add_option("--heart", *mech_heart,
                    "also inflate the built-in heart's mechanics mesh at these model presets")
@@ -344,7 +348,7 @@ void register_bench_command(CLI::App& app) {
     // With --heart alone, only the heart.
     if (!mech_heart->empty() && problems_opt->count() == 0) mech_problems->clear();
     for (int problem : *mech_problems)
-      bench_land(problem, problem == 1 ? 100 : problem == 2 ? 10 : 20, run);
+      bench_land(problem, problem == 1 ? 100 : problem == 2 ? 10 : 20, *mech_solver, run);
     for (const auto& preset : *mech_heart) {
       CommandOptions o = *mech_opts;
       o.sets.push_back("model.preset=" + preset);

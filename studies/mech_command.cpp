@@ -38,7 +38,8 @@ void register_mech_command(CLI::App& app) {
                    "load steps (default: 100 for problem 1, 10 for 2, 20 for 3)");
   land->add_option("--bulk-modulus", a->bulk_modulus_kPa,
                    "volumetric penalty in kPa (default: 1000 times the law's C)");
-  land->add_option("--linear-solver", a->linear_solver, "symmetric (CHOLMOD) or umfpack")
+  land->add_option("--linear-solver", a->linear_solver,
+                   "block (CHOLMOD + GMRES), symmetric (CHOLMOD LDL') or umfpack")
       ->capture_default_str();
   a->opts.add_to(*land, false);
   land->callback([a] {
@@ -96,6 +97,7 @@ void register_mech_command(CLI::App& app) {
     m["step_cuts"] = rep.cuts;
     m["newton_iterations"] = rep.newton_iterations;
     m["factorizations"] = rep.factorizations;
+    m["krylov_iterations"] = rep.krylov_iterations;
     m["assembly_s"] = rep.assembly_seconds;
     m["linear_solve_s"] = rep.solve_seconds;
     m["min_jacobian"] = solver.min_jacobian();

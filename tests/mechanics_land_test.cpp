@@ -12,9 +12,12 @@ struct LandResult {
   LoadPathReport report;
 };
 
-LandResult solve_land(int number, int refine, double kappa, int steps) {
+LandResult solve_land(int number, int refine, double kappa, int steps,
+                      const std::string& linear_solver = "umfpack") {
   LandProblem p = make_land_problem(number, refine, kappa);
-  SolidSolver solver(p.solid);
+  NewtonOptions newton;
+  newton.linear_solver = linear_solver;
+  SolidSolver solver(p.solid, newton);
   const double pressure = p.pressure_kPa, Ta = p.active_tension_kPa;
   LandResult r;
   r.report = solver.solve_load_path(
@@ -29,12 +32,24 @@ LandResult solve_land(int number, int refine, double kappa, int steps) {
 }
 
 // Problem 2: passive inflation to 10 kPa; published apex z -26.6 mm (endocardium) and -28.3 mm
-// (epicardium), spread about +/-0.3 mm (Land et al. 2015, Fig. 6). 7,200 P2 tets, kappa = 1000 C.
+// (epicardium), spread about +/-0.3 mm (Land et al. 2015, Fig. 6). 900 P2 tets, kappa = 1000 C.
 TEST(LandBenchmark, Problem2ApexWithinThePublishedSpread) {
   const LandResult r = solve_land(2, 1, 10000, 10);
   ASSERT_TRUE(r.report.completed) << r.report.failure;
   EXPECT_NEAR(r.probe_z_mm[0], -26.6, 0.3);
   EXPECT_NEAR(r.probe_z_mm[1], -28.3, 0.3);
+}
+
+// GMRES with the Cholesky block preconditioner solves the same Newton steps as UMFPACK's LU: both
+// converge to the same discrete solution (Newton tolerance 1e-10 of the first residual; 1e-5 mm
+// is far below the benchmark's spread and far above that round-off).
+TEST(LandBenchmark, BlockPreconditionedGmresGivesTheDirectSolution) {
+  const LandResult direct = solve_land(2, 1, 10000, 10);
+  const LandResult block = solve_land(2, 1, 10000, 10, "block");
+  ASSERT_TRUE(block.report.completed) << block.report.failure;
+  EXPECT_GT(block.report.krylov_iterations, 0);
+  for (size_t k = 0; k < direct.probe_z_mm.size(); ++k)
+    EXPECT_NEAR(block.probe_z_mm[k], direct.probe_z_mm[k], 1e-5) << k;
 }
 
 } // namespace
