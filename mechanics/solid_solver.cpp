@@ -96,8 +96,9 @@ SolidSolver::SolidSolver(SolidProblem problem, NewtonOptions options)
                 "')");
   umfpack_ = make_linear_solver({"umfpack"});
   cholmod_ = make_linear_solver({ls == "block" ? "cholmod" : "ldlt"});
-  for (int i = 0; i < num_dofs(); ++i)
-    (i % kSolidDofs == 3 && !fixed_[i] ? pressure_dofs_ : other_dofs_).push_back(i);
+  if (ls == "block")
+    for (int i = 0; i < num_dofs(); ++i)
+      (i % kSolidDofs == 3 && !fixed_[i] ? pressure_dofs_ : other_dofs_).push_back(i);
 }
 
 SolidSolver::~SolidSolver() = default;
