@@ -12,6 +12,7 @@
 #include "studies/commands.hpp"
 #include "studies/heart_mechanics.hpp"
 #include "studies/model_cache.hpp"
+#include "studies/moving_torso_forward.hpp"
 #include "studies/niederer_benchmark.hpp"
 #include "studies/study_schema.hpp"
 #include "studies/torso_forward.hpp"
@@ -185,6 +186,42 @@ void bench_heart_forward(const Config& cfg, RunFolder& run, bool quiet) {
   run.set_metrics({{tag + "conductor_nodes", model.conductor.num_points()},
                    {tag + "setup_s", forward.setup_seconds()},
                    {tag + "ms_per_frame", 1e3 * per_frame}});
+}
+
+// The forward problem with the heart moved (uniform shrink about its centre, up to 4%): per
+// frame the blood-pool extension, the layer remesh and the new conductor's setup.
+void bench_moving_heart(const Config& cfg, RunFolder& run, bool quiet) {
+  const data::HeartModel model = cached_model(cfg, quiet);
+  const auto t0 = std::chrono::steady_clock::now();
+  MovingTorsoForward forward(model, cfg, bidomain_from_monodomain(0.5, 0.3));
+  const double init_s = seconds_since(t0);
+  const Eigen::Vector3d centre = model.ep.points.rowwise().mean();
+  Eigen::VectorXd vm(model.ep.num_points());
+  for (int i = 0; i < vm.size(); ++i)
+    vm[i] = model.ep.points(2, i) > model.apex_mm.z() + 40 ? 20 : -85;
+  const std::string tag = "moving_" + cfg.get_string("model.preset") + "_";
+  std::printf("  moving heart %s: remesher and first setup %.2f s\n",
+              cfg.get_string("model.preset").c_str(), init_s);
+  double move = 0, remesh = 0, setup = 0, solve = 0;
+  const int frames = 4;
+  for (int k = 1; k <= frames; ++k) {
+    const double shrink = 0.01 * k;
+    const Eigen::Matrix3Xd u = -shrink * (model.conductor.points.colwise() - centre);
+    forward.move(u);
+    const auto ts = std::chrono::steady_clock::now();
+    const TorsoForward::Frame f = forward.solve(vm);
+    const double solve_s = seconds_since(ts);
+    const MovingTorsoForward::Cost& c = forward.last_cost();
+    std::printf("    shrink %.0f%%: blood %.2f s, remesh %.2f s (%d tets, %d Steiner points, min "
+                "dihedral %.2f deg), setup %.2f s, solve %.3f s; V1 %.3f mV\n",
+                100 * shrink, c.move_s, c.remesh_s, c.layer.cells, c.layer.steiner_points,
+                c.layer.min_dihedral_deg, c.setup_s, solve_s, f.electrodes_mV[3]);
+    move += c.move_s, remesh += c.remesh_s, setup += c.setup_s, solve += solve_s;
+  }
+  run.set_metrics({{tag + "blood_s_per_step", move / frames},
+                   {tag + "remesh_s_per_step", remesh / frames},
+                   {tag + "setup_s_per_step", setup / frames},
+                   {tag + "solve_s_per_step", solve / frames}});
 }
 
 // One Land et al. 2015 problem with its load steps: Newton iterations per step and the cost of
@@ -363,8 +400,11 @@ void register_bench_command(CLI::App& app) {
   auto fwd_heart = std::make_shared<std::vector<std::string>>();
   fwd->add_option("--heart", *fwd_heart, "also time the built-in torso at these model presets")
       ->check(CLI::IsMember({"coarse", "default", "fine"}));
+  auto fwd_moving = std::make_shared<bool>(false);
+  fwd->add_flag("--moving", *fwd_moving,
+                "with --heart: also move the heart (remesh the layer, set up anew) per frame");
   fwd_opts->add_to(*fwd);
-  fwd->callback([fwd_opts, fwd_heart] {
+  fwd->callback([fwd_opts, fwd_heart, fwd_moving] {
     RunFolder run("bench-forward", fwd_opts->out, command_line());
     std::printf("beatfield bench forward: %d OpenMP threads\n", omp_get_max_threads());
     for (double v : {200.0, 25.0}) bench_forward(v, run);
@@ -372,6 +412,7 @@ void register_bench_command(CLI::App& app) {
       CommandOptions o = *fwd_opts;
       o.sets.push_back("model.preset=" + preset);
       bench_heart_forward(o.resolve(), run, fwd_opts->quiet);
+      if (*fwd_moving) bench_moving_heart(o.resolve(), run, fwd_opts->quiet);
     }
     run.finish("completed");
   });

@@ -47,9 +47,14 @@ BidomainConductivity bidomain_from_monodomain(double m_along, double m_across) {
 TorsoForward::TorsoForward(const data::HeartModel& model, const Config& config,
                            const BidomainConductivity& ventricles,
                            const std::optional<BidomainConductivity>& atria)
-    : model_(model) {
+    : TorsoForward(model, model.conductor, model.ep_to_conductor, config, ventricles, atria) {}
+
+TorsoForward::TorsoForward(const data::HeartModel& model, const TetMesh& m,
+                           std::vector<int> ep_to_conductor, const Config& config,
+                           const BidomainConductivity& ventricles,
+                           const std::optional<BidomainConductivity>& atria)
+    : conductor_(m), ep_to_conductor_(std::move(ep_to_conductor)) {
   const auto start = std::chrono::steady_clock::now();
-  const TetMesh& m = model.conductor;
   const std::map<int, double> passive = label_conductivities(config, 0);
   std::vector<Eigen::Matrix3d> bulk(m.num_cells()), intra(m.num_cells());
   for (int c = 0; c < m.num_cells(); ++c) {
@@ -85,9 +90,9 @@ TorsoForward::TorsoForward(const data::HeartModel& model, const Config& config,
 }
 
 TorsoForward::Frame TorsoForward::solve(const Eigen::VectorXd& vm_ep) const {
-  Eigen::VectorXd vm = Eigen::VectorXd::Zero(model_.conductor.num_points());
-  for (size_t i = 0; i < model_.ep_to_conductor.size(); ++i)
-    vm[model_.ep_to_conductor[i]] = vm_ep[static_cast<Eigen::Index>(i)];
+  Eigen::VectorXd vm = Eigen::VectorXd::Zero(conductor_.num_points());
+  for (size_t i = 0; i < ep_to_conductor_.size(); ++i)
+    vm[ep_to_conductor_[i]] = vm_ep[static_cast<Eigen::Index>(i)];
   const Eigen::VectorXd phi = solver_->currents_mV(source_->currents_A(vm));
   Frame f;
   for (int k = 0; k < 9; ++k) f.electrodes_mV[k] = phi[electrode_nodes_[k]];

@@ -30,6 +30,12 @@ public:
   TorsoForward(const data::HeartModel& model, const Config& config,
                const BidomainConductivity& ventricles,
                const std::optional<BidomainConductivity>& atria = std::nullopt);
+  // The same on another conductor of the model (the heart moved, the layer remeshed) with its
+  // own map from EP nodes; it must outlive this object.
+  TorsoForward(const data::HeartModel& model, const TetMesh& conductor,
+               std::vector<int> ep_to_conductor, const Config& config,
+               const BidomainConductivity& ventricles,
+               const std::optional<BidomainConductivity>& atria = std::nullopt);
   struct Frame {
     Eigen::Matrix<double, 9, 1> electrodes_mV; // RA, LA, LL, V1-V6
     Eigen::VectorXd bspm_mV;                   // body-surface nodes, referenced to the WCT
@@ -40,7 +46,8 @@ public:
   double setup_seconds() const { return setup_s_; }
 
 private:
-  const data::HeartModel& model_;
+  const TetMesh& conductor_;
+  std::vector<int> ep_to_conductor_;
   std::unique_ptr<ecg::ForwardSolver> solver_;
   std::unique_ptr<ecg::VmSource> source_;
   SurfaceMesh surface_;

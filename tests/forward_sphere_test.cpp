@@ -5,6 +5,7 @@
 // (interior multipole expansion with d phi / d r = 0 at R; cf. de Munck 1988, Frank 1952); a
 // dipole p is the derivative p . grad_r0 of that series (taken by central differences).
 #include "ecg/forward_solver.hpp"
+#include "torso/layer_remesher.hpp"
 #include "torso/tetgen_mesher.hpp"
 
 #include <Eigen/Dense>
@@ -130,6 +131,20 @@ double shells_dipole_mV(const Eigen::Vector3d& pos, const Eigen::Vector3d& r0,
   return 1e3 * phi;
 }
 
+// Relative RMS error of the surface potential of a dipole in a three-shell mesh (labels 1-3).
+double shells_error(const TetMesh& m, const Eigen::Vector3d& r0, const Eigen::Vector3d& p,
+                    const std::vector<double>& r, const std::vector<double>& sigma) {
+  ecg::ForwardSolver solver(
+      m, ecg::label_conductivity(m, {{1, sigma[0]}, {2, sigma[1]}, {3, sigma[2]}}));
+  const Eigen::VectorXd phi = solver.dipoles_mV({r0}, {p});
+  double num = 0, den = 0;
+  for (int i : solver.surface_nodes()) {
+    const double exact = shells_dipole_mV(m.points.col(i), r0, p, r, sigma);
+    num += std::pow(phi(i) - exact, 2), den += exact * exact;
+  }
+  return std::sqrt(num / den);
+}
+
 } // namespace
 
 TEST(ForwardSphere, ShellSeriesReducesToTheHomogeneousOne) {
@@ -152,15 +167,7 @@ TEST(ForwardSphere, DipoleInThreeShellsWithConductivityJumps) {
          {Eigen::Vector3d(42.5, 0, 0), 2, volume},
          {Eigen::Vector3d::Zero(), 1, volume},
          {r0, 1, source_volume}});
-    ecg::ForwardSolver solver(
-        m, ecg::label_conductivity(m, {{1, sigma[0]}, {2, sigma[1]}, {3, sigma[2]}}));
-    const Eigen::VectorXd phi = solver.dipoles_mV({r0}, {p});
-    double num = 0, den = 0;
-    for (int i : solver.surface_nodes()) {
-      const double exact = shells_dipole_mV(m.points.col(i), r0, p, r, sigma);
-      num += std::pow(phi(i) - exact, 2), den += exact * exact;
-    }
-    return std::sqrt(num / den);
+    return shells_error(m, r0, p, r, sigma);
   };
   const double coarse = error(2, 200, 2.0), fine = error(3, 25, 0.05);
   std::printf("three shells (0.2 | 0.04 | 0.1 S/m), dipole: relative surface error %.4f (coarse), "
@@ -187,4 +194,40 @@ TEST(ForwardSphere, SeriesReducesToTwiceTheInfiniteMediumPotentialNearTheSurface
   const double infinite_mV =
       1e3 * p.dot(d) / (4 * std::numbers::pi * sigma * std::pow(d.norm(), 3));
   EXPECT_NEAR(dipole_series_mV(r, r0, p, R, sigma) / infinite_mV, 2.0, 0.05);
+}
+
+TEST(ForwardSphere, RemeshedLayerAgreesWithADirectMeshAndTheShellSeries) {
+  // A body (with the dipole) in a resistive layer inside a fixed shell. The reference body is off
+  // centre and smaller; moved (translated and dilated, with the dipole's refined region) onto the
+  // concentric geometry and its layer remeshed, the conductor must be as good as one meshed
+  // directly for that geometry: both against the shell series.
+  const std::vector<double> r = {35, 42, 50}, sigma = {0.2, 0.04, 0.1};
+  const Eigen::Vector3d r0(15, 5, -3), p(2e-6, -1e-6, 3e-6), c(3, -2, 1);
+  const double scale = 32.0 / 35.0; // reference body radius / moved
+  auto mesh = [&](const Eigen::Vector3d& centre, double s) {
+    return torso::tetrahedralise({torso::icosphere(r[2], 3), torso::icosphere(r[1], 3),
+                                  torso::icosphere(s * r[0], 3, centre),
+                                  torso::icosphere(s * 6, 2, centre + s * r0)},
+                                 {{Eigen::Vector3d(46, 0, 0), 3, 50.0},
+                                  {Eigen::Vector3d(0, 0, 38.5), 2, 50.0},
+                                  {centre, 1, 50.0},
+                                  {centre + s * r0, 1, 0.05}},
+                                 {1.5, 0, true});
+  };
+  auto error = [&](const TetMesh& m) { return shells_error(m, r0, p, r, sigma); };
+  const TetMesh reference = mesh(c, scale);
+  Eigen::Matrix3Xd x = reference.points;
+  std::vector<char> body(reference.num_points(), 0);
+  for (int k = 0; k < reference.num_cells(); ++k)
+    if (reference.labels[k] == 1)
+      for (int v = 0; v < 4; ++v) body[reference.cells(v, k)] = 1;
+  for (int i = 0; i < reference.num_points(); ++i)
+    if (body[i]) x.col(i) = (reference.points.col(i) - c) / scale;
+  const TetMesh remeshed = torso::LayerRemesher(reference, 2).remesh(x);
+  const double direct = error(mesh(Eigen::Vector3d::Zero(), 1.0)), moved = error(remeshed);
+  std::printf("three shells, dipole: relative surface error %.4f (direct mesh), %.4f (moved and "
+              "remeshed)\n",
+              direct, moved);
+  EXPECT_LT(moved, 0.05);
+  EXPECT_LT(moved, 1.5 * direct + 0.005); // the same discretisation error, not a worse one
 }

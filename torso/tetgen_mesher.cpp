@@ -13,7 +13,8 @@
 namespace beatfield::torso {
 
 TetMesh tetrahedralise(const std::vector<SurfaceMesh>& surfaces,
-                       const std::vector<RegionSeed>& regions, const TetrahedraliseOptions& o) {
+                       const std::vector<RegionSeed>& regions, const TetrahedraliseOptions& o,
+                       const std::vector<Eigen::Vector3d>& holes) {
   tetgenio in, out;
   int num_points = 0, num_triangles = 0;
   for (const auto& s : surfaces) {
@@ -54,6 +55,10 @@ TetMesh tetrahedralise(const std::vector<SurfaceMesh>& surfaces,
     in.regionlist[5 * r + 4] = regions[r].max_volume_mm3 > 0 ? regions[r].max_volume_mm3 : -1;
     volume_bounds |= regions[r].max_volume_mm3 > 0;
   }
+  in.numberofholes = static_cast<int>(holes.size());
+  in.holelist = new REAL[3 * holes.size()];
+  for (size_t h = 0; h < holes.size(); ++h)
+    for (int d = 0; d < 3; ++d) in.holelist[3 * h + d] = holes[h](d);
   // TetGen can crash on intersecting input: check with its intersection detector (-d) first; it
   // returns the faces that intersect others.
   {

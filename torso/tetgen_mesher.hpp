@@ -23,10 +23,12 @@ struct TetrahedraliseOptions {
 
 // Constrained Delaunay tetrahedralisation (TetGen 1.5) of the domain bounded by closed,
 // non-intersecting triangle surfaces (nested or touching), each cell labelled by the seed of its
-// region. Throws Error with TetGen's diagnosis when the input is not a valid PLC.
+// region (0 where no seed), the regions that contain a point of `holes_mm` left empty. Throws
+// Error with TetGen's diagnosis when the input is not a valid PLC.
 TetMesh tetrahedralise(const std::vector<SurfaceMesh>& surfaces,
                        const std::vector<RegionSeed>& regions,
-                       const TetrahedraliseOptions& options = {});
+                       const TetrahedraliseOptions& options = {},
+                       const std::vector<Eigen::Vector3d>& holes_mm = {});
 
 // A new tetrahedralisation of a labelled P1 mesh with the same boundary and interfaces between
 // labels (triangle for triangle with options.preserve_surfaces, else refined where TetGen needs

@@ -1,0 +1,75 @@
+#include "studies/moving_torso_forward.hpp"
+
+#include "core/error.hpp"
+#include "core/harmonic_extension.hpp"
+#include "core/stopwatch.hpp"
+#include "data/model_labels.hpp"
+
+namespace beatfield {
+
+MovingTorsoForward::MovingTorsoForward(const data::HeartModel& model, const Config& config,
+                                       const BidomainConductivity& ventricles,
+                                       const std::optional<BidomainConductivity>& atria)
+    : model_(model), config_(config), ventricles_(ventricles), atria_(atria),
+      remesher_(model.conductor, data::kPericardialLayer),
+      conductor_(std::make_unique<TetMesh>(model.conductor)) {
+  const TetMesh& m = model.conductor;
+  for (int i : model.ep_to_conductor) {
+    if (remesher_.node_index()[i] < 0)
+      throw Error("moving conductor: EP node at conductor node " + std::to_string(i) +
+                  " lies inside the pericardial layer");
+    ep_to_conductor_.push_back(remesher_.node_index()[i]);
+  }
+  tissue_node_.assign(m.num_points(), 0);
+  for (int c = 0; c < m.num_cells(); ++c)
+    if (data::is_heart_solid(m.labels[c]))
+      for (int k = 0; k < 4; ++k) tissue_node_[m.cells(k, c)] = 1;
+  blood_ = submesh(m, data::is_blood, &blood_node_);
+  for (int i = 0; i < blood_.num_points(); ++i)
+    if (tissue_node_[blood_node_[i]]) blood_wall_.push_back(i);
+  forward_ = std::make_unique<TorsoForward>(model, *conductor_, model.ep_to_conductor, config,
+                                            ventricles, atria);
+}
+
+void MovingTorsoForward::move(const Eigen::Matrix3Xd& u, const FieldMap* fibre_frame) {
+  const TetMesh& m = model_.conductor;
+  if (u.cols() != m.num_points())
+    throw Error("moving conductor: " + std::to_string(u.cols()) + " displacements for " +
+                std::to_string(m.num_points()) + " conductor nodes");
+  auto start = std::chrono::steady_clock::now();
+  Eigen::Matrix3Xd x = m.points;
+  for (int i = 0; i < m.num_points(); ++i)
+    if (tissue_node_[i]) x.col(i) += u.col(i);
+  if (blood_.num_points() > 0) {
+    Eigen::MatrixXd wall(3, static_cast<Eigen::Index>(blood_wall_.size()));
+    for (size_t k = 0; k < blood_wall_.size(); ++k)
+      wall.col(k) = u.col(blood_node_[blood_wall_[k]]);
+    const Eigen::MatrixXd ub = harmonic_extension(blood_, blood_wall_, wall);
+    for (int i = 0; i < blood_.num_points(); ++i)
+      if (!tissue_node_[blood_node_[i]]) x.col(blood_node_[i]) += ub.col(i);
+  }
+  cost_ = {};
+  cost_.move_s = seconds_since(start);
+  // The new conductor and its solver are built before the current ones are replaced: on failure
+  // the last stays valid.
+  auto next = std::make_unique<TetMesh>(remesher_.remesh(x, &cost_.layer));
+  cost_.remesh_s = cost_.layer.seconds;
+  if (fibre_frame)
+    for (const char* name : {"fibre", "sheet"}) {
+      if (!fibre_frame->count(name) || fibre_frame->at(name).cols() != u.cols())
+        throw Error(std::string("moving conductor: the fibre frame needs '") + name +
+                    "' at every conductor node");
+      const Eigen::MatrixXd& f = fibre_frame->at(name);
+      Eigen::MatrixXd& g = next->point_data.at(name);
+      for (size_t i = 0; i < remesher_.kept_nodes().size(); ++i)
+        g.col(static_cast<Eigen::Index>(i)) = f.col(remesher_.kept_nodes()[i]);
+    }
+  start = std::chrono::steady_clock::now();
+  auto forward =
+      std::make_unique<TorsoForward>(model_, *next, ep_to_conductor_, config_, ventricles_, atria_);
+  forward_ = std::move(forward);
+  conductor_ = std::move(next);
+  cost_.setup_s = seconds_since(start);
+}
+
+} // namespace beatfield

@@ -1,0 +1,51 @@
+#pragma once
+#include "studies/torso_forward.hpp"
+#include "torso/layer_remesher.hpp"
+
+#include <memory>
+
+namespace beatfield {
+
+// The forward problem with the heart moved inside the fixed torso: the heart's tissue nodes take
+// a given displacement, the blood pools follow by harmonic extension of their walls'
+// displacement, the pericardial layer is remeshed between the moved epicardium and the fixed
+// cavity wall (torso::LayerRemesher), and the conductor is assembled and factorized anew.
+class MovingTorsoForward {
+public:
+  MovingTorsoForward(const data::HeartModel& model, const Config& config,
+                     const BidomainConductivity& ventricles,
+                     const std::optional<BidomainConductivity>& atria = std::nullopt);
+
+  struct Cost {
+    double move_s = 0, remesh_s = 0, setup_s = 0; // blood extension; TetGen + checks; FE + CHOLMOD
+    torso::LayerRemeshReport layer;
+  };
+  // `tissue_displacement_mm` (3 x conductor nodes) is read at the nodes of heart-tissue cells;
+  // `fibre_frame` (optional: "fibre" and "sheet", 3 x conductor nodes, pushed forward with F)
+  // replaces the model's. Error (with the remesher's diagnosis) when the layer cannot be remeshed.
+  void move(const Eigen::Matrix3Xd& tissue_displacement_mm, const FieldMap* fibre_frame = nullptr);
+  // Vm (mV) on the EP nodes, on the conductor of the last move (the model's before any).
+  TorsoForward::Frame solve(const Eigen::VectorXd& vm_ep_mV) const {
+    return forward_->solve(vm_ep_mV);
+  }
+
+  const TetMesh& conductor() const { return *conductor_; }
+  const Cost& last_cost() const { return cost_; }
+  const SurfaceMesh& body_surface() const { return forward_->body_surface(); }
+
+private:
+  const data::HeartModel& model_;
+  Config config_;
+  BidomainConductivity ventricles_;
+  std::optional<BidomainConductivity> atria_;
+  torso::LayerRemesher remesher_;
+  std::vector<int> ep_to_conductor_; // into remeshed conductors
+  std::vector<char> tissue_node_;    // conductor nodes of heart-tissue cells
+  TetMesh blood_;                    // the blood pools, with their conductor nodes
+  std::vector<int> blood_node_, blood_wall_;
+  std::unique_ptr<TetMesh> conductor_;
+  std::unique_ptr<TorsoForward> forward_;
+  Cost cost_;
+};
+
+} // namespace beatfield

@@ -1,0 +1,106 @@
+// Remesher invariants on a sphere inside a sphere: an inner body (label 1) in a layer (20) inside
+// a fixed shell (21). The body is moved and deformed by an affine map, under which a polyhedron's
+// volume scales exactly by det A: the layer's volume has an exact reference.
+#include "core/error.hpp"
+#include "core/mesh_measures.hpp"
+#include "core/surface.hpp"
+#include "torso/layer_remesher.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <gtest/gtest.h>
+#include <set>
+
+using namespace beatfield;
+
+namespace {
+
+TetMesh sphere_in_sphere() {
+  return torso::tetrahedralise(
+      {torso::icosphere(70, 3), torso::icosphere(50, 3), torso::icosphere(30, 2)},
+      {{Eigen::Vector3d::Zero(), 1, 300.0},
+       {Eigen::Vector3d(40, 0, 0), 20, 200.0},
+       {Eigen::Vector3d(60, 0, 0), 21, 1000.0}},
+      {1.5, 0, true});
+}
+
+// Faces between `a` and `b`, as sorted triples of reference node ids.
+std::set<std::array<int, 3>> interface(const TetMesh& m, int a, int b,
+                                       const std::vector<int>& to_reference) {
+  const LabelledFaces f = extract_labelled_faces(m);
+  std::set<std::array<int, 3>> out;
+  for (int k = 0; k < f.size(); ++k)
+    if (f.owner_label[k] == a && f.neighbour_label[k] == b) {
+      std::array<int, 3> t;
+      for (int v = 0; v < 3; ++v) t[v] = to_reference[f.triangles(v, k)];
+      std::sort(t.begin(), t.end());
+      out.insert(t);
+    }
+  return out;
+}
+
+// Reference node positions with the inner body's nodes mapped by x -> A x + b.
+Eigen::Matrix3Xd moved(const TetMesh& m, const Eigen::Matrix3d& A, const Eigen::Vector3d& b) {
+  std::vector<char> inner(m.num_points(), 0);
+  for (int c = 0; c < m.num_cells(); ++c)
+    if (m.labels[c] == 1)
+      for (int k = 0; k < 4; ++k) inner[m.cells(k, c)] = 1;
+  Eigen::Matrix3Xd x = m.points;
+  for (int i = 0; i < m.num_points(); ++i)
+    if (inner[i]) x.col(i) = A * m.points.col(i) + b;
+  return x;
+}
+
+} // namespace
+
+TEST(LayerRemesher, MovedAndDeformedBodyKeepsBothSurfacesAndFillsTheLayerExactly) {
+  const TetMesh ref = sphere_in_sphere();
+  torso::LayerRemesher remesher(ref, 20);
+  Eigen::Matrix3d A;
+  A << 1.1, 0.05, 0, 0, 0.95, 0.02, 0.03, 0, 0.9;
+  const Eigen::Vector3d b(3, -2, 1);
+  torso::LayerRemeshReport report;
+  const TetMesh m = remesher.remesh(moved(ref, A, b), &report);
+
+  // Exact volumes: the layer is the wall polyhedron minus the mapped body polyhedron.
+  const auto before = volume_per_label(ref), after = volume_per_label(m);
+  const double wall = enclosed_volume(torso::icosphere(50, 3));
+  const double body = A.determinant() * enclosed_volume(torso::icosphere(30, 2));
+  EXPECT_NEAR(after.at(20), wall - body, 1e-9 * wall);
+  EXPECT_NEAR(after.at(1), body, 1e-9 * body);
+  EXPECT_NEAR(after.at(21), before.at(21), 1e-9 * before.at(21));
+  EXPECT_NEAR(report.volume_mm3, wall - body, 1e-9 * wall);
+
+  // No inverted tet anywhere; the layer's quality bound holds.
+  EXPECT_TRUE(mesh_quality(m).inverted_cells.empty());
+  EXPECT_GT(report.min_dihedral_deg, 5.0);
+  EXPECT_GT(report.cells, 0);
+
+  // Both surfaces unchanged: the same triangles between the same nodes, the wall's nodes where
+  // they were.
+  std::vector<int> to_reference(m.num_points(), -1);
+  for (size_t i = 0; i < remesher.kept_nodes().size(); ++i)
+    to_reference[i] = remesher.kept_nodes()[i];
+  std::vector<int> identity(ref.num_points());
+  for (int i = 0; i < ref.num_points(); ++i) identity[i] = i;
+  EXPECT_EQ(interface(m, 1, 20, to_reference), interface(ref, 1, 20, identity));
+  EXPECT_EQ(interface(m, 20, 21, to_reference), interface(ref, 20, 21, identity));
+  for (size_t i = 0; i < remesher.kept_nodes().size(); ++i)
+    if (ref.points.col(remesher.kept_nodes()[i]).norm() > 45)
+      ASSERT_EQ(m.points.col(static_cast<int>(i)), ref.points.col(remesher.kept_nodes()[i]));
+  // Steiner points lie strictly inside the layer.
+  for (int i = static_cast<int>(remesher.kept_nodes().size()); i < m.num_points(); ++i)
+    EXPECT_LT(m.points.col(i).norm(), 50.0);
+}
+
+TEST(LayerRemesher, BodyCrossingTheWallIsAClearError) {
+  const TetMesh ref = sphere_in_sphere();
+  torso::LayerRemesher remesher(ref, 20);
+  try {
+    remesher.remesh(moved(ref, Eigen::Matrix3d::Identity(), Eigen::Vector3d(25, 0, 0)));
+    FAIL() << "the crossing was not detected";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("intersect"), std::string::npos) << e.what();
+  }
+}
