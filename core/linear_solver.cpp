@@ -18,8 +18,12 @@ public:
       : name_(std::move(name)), failure_(std::move(failure)) {
     // Finite-element matrices have a symmetric pattern: UMFPACK's symmetric strategy (AMD on
     // A + A^T, diagonal pivots preferred) fills far less than its default column ordering.
-    if constexpr (std::is_same_v<Factorization, Eigen::UmfPackLU<SparseMatrix>>)
+    // No iterative refinement in the solves: each step costs another solve and a product, and
+    // the Newton and Krylov iterations that use these solves correct the rounding anyway.
+    if constexpr (std::is_same_v<Factorization, Eigen::UmfPackLU<SparseMatrix>>) {
       f_.umfpackControl()(UMFPACK_STRATEGY) = UMFPACK_STRATEGY_SYMMETRIC;
+      f_.umfpackControl()(UMFPACK_IRSTEP) = 0;
+    }
   }
   void analyze(const SparseMatrix& A) override {
     A_ = A;

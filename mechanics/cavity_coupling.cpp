@@ -35,6 +35,12 @@ std::vector<double> CavityCirculationCoupling::fe_volumes() const {
   return v;
 }
 
+void CavityCirculationCoupling::restore(const Snapshot& s) {
+  solid_.restore(s.solid);
+  y_ = s.y, p_ = s.p, compliance_ = s.compliance, t_ = s.t_ms;
+  load_solid(p_);
+}
+
 double CavityCirculationCoupling::fe_volume_mL(int k) const {
   return fe_volumes().at(k);
 }
@@ -73,16 +79,23 @@ CavityCirculationCoupling::StepReport CavityCirculationCoupling::step(double dt,
   const int m = static_cast<int>(chambers_.size());
   const SolidSolver::DynamicState start = solid_.dynamic_state();
   StepReport rep;
-  // R(P) = V_FE(P) - V_0D(P), each evaluation one Newmark step from the step's start.
+  // R(P) = V_FE(P) - V_0D(P), each evaluation one Newmark step from the step's start, Newton
+  // starting from the previous evaluation's end state.
+  Eigen::VectorXd last_end;
   auto residual = [&](const std::vector<double>& p, std::vector<double>& y_end,
                       Eigen::VectorXd& r) {
     solid_.restore(start);
     load_solid(p);
-    const NewtonReport nr = solid_.advance(dt);
+    NewtonReport nr = solid_.advance(dt, last_end.size() ? &last_end : nullptr);
+    if (!nr.converged && last_end.size()) { // the warm start can be worse than the step's start
+      solid_.restore(start);
+      nr = solid_.advance(dt);
+    }
     if (!nr.converged) {
       rep.failure = "solid step: " + nr.failure;
       return false;
     }
+    last_end = solid_.dynamic_state().state;
     y_end = advance_0d(dt, p);
     const std::vector<double> v = fe_volumes();
     r.resize(m);

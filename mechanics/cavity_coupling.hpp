@@ -36,6 +36,15 @@ public:
   // One step of dt; on failure the solid and the circulation are left at the step's start.
   StepReport step(double dt_ms, double tolerance_mL = 1e-3, int max_iterations = 12);
 
+  // The whole coupled state (solid, circulation, pressures), to retry a sequence of steps.
+  struct Snapshot {
+    SolidSolver::DynamicState solid;
+    std::vector<double> y, p, compliance;
+    double t_ms;
+  };
+  Snapshot snapshot() const { return {solid_.dynamic_state(), y_, p_, compliance_, t_}; }
+  void restore(const Snapshot& s);
+
   double time_ms() const { return t_; }
   const std::vector<double>& circulation_state() const { return y_; }
   ClosedLoopCirculation::Pressures chamber_pressures() const; // mmHg, FE and elastance chambers

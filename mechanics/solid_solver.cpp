@@ -618,34 +618,41 @@ void SolidSolver::start_dynamics(const NewmarkOptions& options, const Eigen::Vec
   mass_solver->solve(rhs, a_);
 }
 
-NewtonReport SolidSolver::advance(double dt) {
+NewtonReport SolidSolver::advance(double dt, const Eigen::VectorXd* guess) {
   if (!dynamic_) throw Error("mechanics: advance called before start_dynamics");
   const NewmarkOptions& nm = newmark_;
   const double c0 = 1.0 / (nm.beta * dt * dt), c1 = nm.gamma / (nm.beta * dt);
   const Eigen::VectorXd u_n = u_;
   const Eigen::VectorXd u_pred = u_n + dt * v_ + dt * dt * (0.5 - nm.beta) * a_;
   const Eigen::VectorXd v_pred = v_ + dt * (1.0 - nm.gamma) * a_;
-  SparseMatrix damping; // alpha_R M + beta_R K(u_n) + Robin dashpots, fixed over the step
   auto values = [](SparseMatrix& A) {
     return Eigen::Map<Eigen::VectorXd>(A.valuePtr(), A.nonZeros());
   };
+  if (damping_state_.size() != u_n.size() || damping_state_ != u_n) {
+    Evaluation start;
+    if (!evaluate(u_n, true, start)) {
+      NewtonReport rep;
+      rep.failure = "an element is inverted at the start of the step";
+      return rep;
+    }
+    damping_ = start.tangent;
+    // Stiffness-proportional damping acts on the displacement block only.
+    for (int j = 0; j < damping_.outerSize(); ++j)
+      for (SparseMatrix::InnerIterator it(damping_, j); it; ++it)
+        if (j % kSolidDofs == 3 || it.row() % kSolidDofs == 3) it.valueRef() = 0;
+    values(damping_) = nm.rayleigh_stiffness_ms * values(damping_) +
+                       nm.rayleigh_mass_per_ms * values(mass_) + values(robin_damping_);
+    damping_state_ = u_n;
+  }
   auto eval = [&](const Eigen::VectorXd& u, bool with_matrix, Evaluation& e) {
     if (!evaluate(u, true, e)) return false;
-    if (damping.nonZeros() == 0) {
-      damping = e.tangent;
-      // Stiffness-proportional damping acts on the displacement block only.
-      for (int j = 0; j < damping.outerSize(); ++j)
-        for (SparseMatrix::InnerIterator it(damping, j); it; ++it)
-          if (j % kSolidDofs == 3 || it.row() % kSolidDofs == 3) it.valueRef() = 0;
-      values(damping) = nm.rayleigh_stiffness_ms * values(damping) +
-                        nm.rayleigh_mass_per_ms * values(mass_) + values(robin_damping_);
-    }
     const Eigen::VectorXd a = c0 * (u - u_pred);
     const Eigen::VectorXd v = v_pred + nm.gamma * dt * a;
-    e.residual += mass_ * a + damping * v;
-    if (with_matrix) values(e.tangent) += c0 * values(mass_) + c1 * values(damping);
+    e.residual += mass_ * a + damping_ * v;
+    if (with_matrix) values(e.tangent) += c0 * values(mass_) + c1 * values(damping_);
     return true;
   };
+  if (guess) u_ = *guess;
   const NewtonReport rep = newton(eval);
   if (!rep.converged) {
     u_ = u_n;

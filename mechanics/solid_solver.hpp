@@ -103,7 +103,10 @@ public:
   // initial acceleration solves M a = -residual.
   void start_dynamics(const NewmarkOptions& options, const Eigen::VectorXd& velocity = {});
   // One Newmark step; on failure the state is left as it was (the caller may retry with dt/2).
-  NewtonReport advance(double dt_ms);
+  // Newton starts from `guess` (the end state of an earlier solve of the same step under other
+  // loads) or else from the current displacement. The damping matrix is that of the step's
+  // start, the same for every solve of the step.
+  NewtonReport advance(double dt_ms, const Eigen::VectorXd* guess = nullptr);
   Eigen::VectorXd velocity() const; // 3 per node (mm/ms)
   // The dynamic state (displacement and pressure, velocity, acceleration), to retry a step.
   struct DynamicState {
@@ -171,6 +174,8 @@ private:
   NewmarkOptions newmark_;
   SparseMatrix mass_;
   Eigen::VectorXd v_, a_;
+  SparseMatrix damping_;          // alpha_R M + beta_R K(u_n) + Robin dashpots
+  Eigen::VectorXd damping_state_; // the u_n it was built at
 };
 
 } // namespace beatfield

@@ -1,0 +1,79 @@
+#include "studies/electromechanics.hpp"
+
+#include "core/error.hpp"
+#include "core/stopwatch.hpp"
+
+#include <cmath>
+
+namespace beatfield {
+
+ElectromechanicalBeat::ElectromechanicalBeat(ep::MonodomainSolver& ep,
+                                             const ep::TensionModel& tension,
+                                             const ElectromechanicalMapping& mapping,
+                                             SolidSolver& solid,
+                                             mechanics::CavityCirculationCoupling& coupling,
+                                             ElectromechanicsSettings settings)
+    : ep_(ep), model_(tension), mapping_(mapping), solid_(solid), coupling_(coupling),
+      settings_(settings) {
+  if (std::abs(ep.time_ms() - coupling.time_ms()) > 1e-9)
+    throw Error("electromechanics: EP at " + std::to_string(ep.time_ms()) +
+                " ms and mechanics at " + std::to_string(coupling.time_ms()) + " ms");
+  const int n = ep.num_nodes(), k = model_.num_states();
+  const std::vector<double> y0 = model_.initial_state();
+  states_.resize(static_cast<size_t>(n) * k);
+  for (int s = 0; s < k; ++s)
+    for (int i = 0; i < n; ++i) states_[static_cast<size_t>(s) * n + i] = y0[s];
+  tension_ = Eigen::VectorXd::Zero(n);
+  stretch_ = Eigen::VectorXd::Ones(n);
+  stretch_rate_ = Eigen::VectorXd::Zero(n);
+}
+
+ElectromechanicalStep ElectromechanicalBeat::step() {
+  ElectromechanicalStep rep;
+  const double t0 = coupling_.time_ms(), t1 = t0 + settings_.dt_ms;
+  // Fibre kinematics of the mechanics at the step's start, held over the EP sub-steps.
+  {
+    const auto start = std::chrono::steady_clock::now();
+    const Eigen::VectorXd u = solid_.displacement(), v = solid_.velocity();
+    mapping_.fibre_kinematics(Eigen::Map<const Eigen::Matrix3Xd>(u.data(), 3, u.size() / 3),
+                              Eigen::Map<const Eigen::Matrix3Xd>(v.data(), 3, v.size() / 3),
+                              stretch_, stretch_rate_);
+    rep.tension_s += seconds_since(start);
+  }
+  const int n = ep_.num_nodes();
+  while (ep_.time_ms() < t1 - 1e-9) {
+    const double before = ep_.time_ms();
+    auto start = std::chrono::steady_clock::now();
+    ep_.step();
+    rep.ep_s += seconds_since(start);
+    start = std::chrono::steady_clock::now();
+    const Eigen::VectorXd cai = ep_.calcium_mM();
+    model_.step(n, ep_.time_ms() - before, cai.data(), stretch_.data(), stretch_rate_.data(),
+                states_.data(), tension_.data());
+    rep.tension_s += seconds_since(start);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  solid_.set_active_tension(mapping_.tension_at_gauss_points(tension_));
+  // The mechanics step, retried in halves on failure from the step's start.
+  const mechanics::CavityCirculationCoupling::Snapshot saved = coupling_.snapshot();
+  for (int cut = 0; cut <= settings_.max_step_cuts; ++cut) {
+    if (cut > 0) coupling_.restore(saved);
+    const int parts = 1 << cut;
+    const double dt = settings_.dt_ms / parts;
+    rep.cuts = cut;
+    rep.converged = true;
+    for (int p = 0; p < parts && rep.converged; ++p) {
+      const auto r = coupling_.step(dt, settings_.volume_tolerance_mL);
+      rep.pressure_iterations += r.iterations;
+      if (!r.converged) rep.converged = false, rep.failure = r.failure;
+    }
+    if (rep.converged) break;
+  }
+  rep.mechanics_s = seconds_since(start);
+  if (!rep.converged)
+    rep.failure = "mechanics step at " + std::to_string(coupling_.time_ms()) + " ms failed after " +
+                  std::to_string(rep.cuts) + " cuts: " + rep.failure;
+  return rep;
+}
+
+} // namespace beatfield

@@ -1,0 +1,55 @@
+#pragma once
+#include "ep/monodomain.hpp"
+#include "ep/tension_model.hpp"
+#include "mechanics/cavity_coupling.hpp"
+#include "studies/em_mapping.hpp"
+
+#include <string>
+#include <vector>
+
+namespace beatfield {
+
+struct ElectromechanicsSettings {
+  double dt_ms = 1.0;    // coupling step: one mechanics step, EP in its own sub-steps inside
+  int max_step_cuts = 3; // a failed mechanics step is retried as 2, 4, 8 sub-steps
+  double volume_tolerance_mL = 1e-3; // FE against 0D cavity volume
+};
+
+struct ElectromechanicalStep {
+  bool converged = false;
+  int cuts = 0, pressure_iterations = 0;
+  double ep_s = 0, tension_s = 0, mechanics_s = 0; // wall time of the parts
+  std::string failure;
+};
+
+// The electromechanical heart beat, weakly coupled as in the reference study: per step, the
+// monodomain advances in its sub-steps and after each the tension model at every EP node, driven
+// by the node's Ca_i and by the fibre stretch and stretch rate of the mechanics at the step's
+// start; the end-of-step tension goes to the mechanics Gauss points, and the Newmark step of the
+// solid with its cavities coupled to the closed-loop circulation follows. A mechanics step that
+// fails is retried as 2, 4, ... sub-steps with the same tension (EP is not repeated).
+class ElectromechanicalBeat {
+public:
+  ElectromechanicalBeat(ep::MonodomainSolver& ep, const ep::TensionModel& tension,
+                        const ElectromechanicalMapping& mapping, SolidSolver& solid,
+                        mechanics::CavityCirculationCoupling& coupling,
+                        ElectromechanicsSettings settings = {});
+
+  ElectromechanicalStep step();
+  double time_ms() const { return coupling_.time_ms(); }
+  const Eigen::VectorXd& tension_kPa() const { return tension_; }   // per EP node
+  const Eigen::VectorXd& fibre_stretch() const { return stretch_; } // per EP node
+  mechanics::HemodynamicSample sample() const { return coupling_.sample(); }
+
+private:
+  ep::MonodomainSolver& ep_;
+  const ep::TensionModel& model_;
+  const ElectromechanicalMapping& mapping_;
+  SolidSolver& solid_;
+  mechanics::CavityCirculationCoupling& coupling_;
+  ElectromechanicsSettings settings_;
+  std::vector<double> states_; // tension model, SoA over EP nodes
+  Eigen::VectorXd tension_, stretch_, stretch_rate_;
+};
+
+} // namespace beatfield

@@ -1,0 +1,114 @@
+// The electromechanical loop on a left ventricle: the Land et al. 2015 ellipsoid (problem 3's
+// Guccione law and +90/-90 deg fibres) enlarged to a human cavity, TT2006 cells activated together,
+// Land 2017 tension, and the closed-loop circulation with the LV as its finite-element chamber.
+// Checked: blood is conserved (the loop's invariant with the FE-held volume), the FE cavity holds
+// the 0D volume every step, the valves give the four phases in order with the volume constant
+// while both are closed, the LV ejects, and no element inverts.
+#include "ep/ionic_model.hpp"
+#include "mechanics/land_benchmark.hpp"
+#include "studies/electromechanics.hpp"
+
+#include <gtest/gtest.h>
+
+namespace beatfield {
+namespace {
+
+TEST(Electromechanics, EllipsoidLvBeatsThroughThePhasesAndConservesBlood) {
+  const double scale = 3.5; // endocardial radii 24.5 / 59.5 mm: about 107 mL unloaded
+  LandProblem lp = make_land_problem(3, 1, 1000);
+  lp.solid.mesh.points *= scale;
+  const auto frame = lp.solid.frame;
+  lp.solid.frame = [frame, scale](int c, const Eigen::Vector3d& X) { return frame(c, X / scale); };
+  NewtonOptions newton;
+  newton.absolute_tolerance = 1e-5, newton.relative_tolerance = 1e-6;
+  newton.reuse_contraction = 0.05;
+
+  SolidSolver solid(lp.solid, newton);
+  NewmarkOptions newmark;
+  newmark.gamma = 0.6, newmark.beta = 0.3025; // (gamma + 1/2)^2 / 4: damps the high frequencies
+  solid.start_dynamics(newmark);
+
+  // EP on the P2 mesh's vertices, fibres from the same frame.
+  TetMesh vertices;
+  vertices.points = lp.solid.mesh.points;
+  vertices.cells = lp.solid.mesh.cells.topRows(4);
+  vertices.labels = lp.solid.mesh.labels;
+  std::vector<int> all(vertices.num_cells());
+  for (int c = 0; c < vertices.num_cells(); ++c) all[c] = c;
+  TetMesh ep = submesh(vertices, all);
+  Eigen::Matrix3Xd fibre(3, ep.num_points());
+  for (int i = 0; i < ep.num_points(); ++i)
+    fibre.col(i) = lp.solid.frame(0, ep.points.col(i)).col(0);
+  ep.point_data["fibre"] = fibre;
+  const auto cell = ep::make_ionic_model("tt2006-epi");
+  ep::MonodomainSettings ms;
+  ms.dt_ms = 0.05;
+  ep::MonodomainSolver monodomain(
+      ep,
+      [&](int c) {
+        Eigen::Vector3d f = Eigen::Vector3d::Zero();
+        for (int k = 0; k < 4; ++k) f += fibre.col(ep.cells(k, c));
+        return ep::transversely_isotropic(f.normalized(), 0.2, 0.05);
+      },
+      *cell, ms);
+  ep::Stimulus stimulus;
+  stimulus.region = ep::Stimulus::Region::Nodes;
+  for (int i = 0; i < ep.num_points(); ++i) stimulus.nodes.push_back(i);
+  stimulus.start_ms = 20, stimulus.duration_ms = 1;
+  monodomain.add_stimulus(stimulus);
+
+  const ElectromechanicalMapping mapping(ep, lp.solid.mesh, solid.gauss_point_positions(),
+                                         solid.gauss_points_per_cell());
+  const auto tension = ep::make_tension_model("land2017");
+  const mechanics::ClosedLoopCirculation loop;
+  mechanics::CavityCirculationCoupling coupled(
+      solid, {{mechanics::ClosedLoopCirculation::LV, lp.cavity, 0}}, loop);
+  ElectromechanicsSettings settings;
+  settings.dt_ms = 2;
+  ElectromechanicalBeat beat(monodomain, *tension, mapping, solid, coupled, settings);
+
+  const double blood0 = loop.blood_volume_mL(coupled.circulation_state().data());
+  std::vector<mechanics::HemodynamicSample> samples{beat.sample()};
+  double min_jacobian = 1, peak_tension = 0;
+  while (beat.time_ms() < 460 - 1e-9) {
+    const ElectromechanicalStep r = beat.step();
+    ASSERT_TRUE(r.converged) << r.failure;
+    samples.push_back(beat.sample());
+    ASSERT_NEAR(coupled.fe_volume_mL(0), samples.back().volume_mL[1], 1e-3)
+        << "t " << beat.time_ms();
+    min_jacobian = std::min(min_jacobian, solid.min_jacobian());
+    peak_tension = std::max(peak_tension, beat.tension_kPa().maxCoeff());
+  }
+  EXPECT_NEAR(loop.blood_volume_mL(coupled.circulation_state().data()), blood0, 1e-6 * blood0);
+  EXPECT_GT(min_jacobian, 0.3);
+
+  const mechanics::BeatMetrics m = mechanics::beat_metrics(samples);
+  std::printf("LV EDV %.1f mL, ESV %.1f mL, EF %.1f%%, peak %.1f mmHg; aorta %.1f/%.1f mmHg; peak "
+              "tension %.1f kPa; min det F %.3f\n",
+              m.lv_edv_ml, m.lv_esv_ml, 100 * m.lv_ef, m.lv_peak_mmhg, m.aortic_sys_mmhg,
+              m.aortic_dia_mmhg, peak_tension, min_jacobian);
+  // The left heart's phases after the stimulus, in order.
+  const std::vector<mechanics::CardiacPhase> phases = mechanics::cardiac_phases(samples);
+  std::vector<mechanics::CardiacPhase> sequence;
+  for (size_t k = 0; k < phases.size(); ++k)
+    if (samples[k].t_ms > 20 && (sequence.empty() || sequence.back() != phases[k]))
+      sequence.push_back(phases[k]);
+  using P = mechanics::CardiacPhase;
+  const std::vector<P> expected = {P::IsovolumicContraction, P::Ejection, P::IsovolumicRelaxation,
+                                   P::Filling};
+  ASSERT_GE(sequence.size(), expected.size());
+  EXPECT_TRUE(std::equal(expected.begin(), expected.end(), sequence.end() - expected.size()))
+      << "phases: " << sequence.size();
+  // With both valves closed the cavity volume stays put (what leaks through the closed valves'
+  // 75,000 mmHg s/mL over a few hundred ms is far below 0.5 mL).
+  for (size_t k = 1; k < samples.size(); ++k)
+    if (phases[k] == P::IsovolumicContraction && phases[k - 1] == P::IsovolumicContraction)
+      EXPECT_NEAR(samples[k].volume_mL[1], samples[k - 1].volume_mL[1], 0.05) << samples[k].t_ms;
+  // It ejects into the aorta: the LV's peak pressure above the aortic diastolic pressure, a stroke
+  // volume of at least 15% of the end-diastolic volume.
+  EXPECT_GT(m.lv_peak_mmhg, m.aortic_dia_mmhg + 5);
+  EXPECT_GT(m.lv_ef, 0.15);
+}
+
+} // namespace
+} // namespace beatfield
