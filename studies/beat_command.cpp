@@ -1,5 +1,7 @@
+#include "core/error.hpp"
 #include "studies/command_options.hpp"
 #include "studies/commands.hpp"
+#include "studies/coupled_beat.hpp"
 #include "studies/diffusion_pipeline.hpp"
 #include "studies/heart_beat.hpp"
 
@@ -11,9 +13,26 @@ void register_beat_command(CLI::App& app) {
   auto opts = std::make_shared<CommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "beat", "the main job: one heart beat on the built-in heart-in-torso with ECG outputs");
+  auto no_torso = std::make_shared<bool>(false);
+  cmd->add_flag("--no-torso", *no_torso,
+                "the electromechanical beat without the torso: EP, tension, the contracting "
+                "heart with its circulation ([mech] settings); no ECG");
   opts->add_to(*cmd);
-  cmd->callback([opts] {
+  cmd->callback([opts, no_torso] {
     const Config cfg = opts->resolve();
+    if (*no_torso) {
+      RunFolder run("beat-mechanics", opts->out, command_line());
+      run.set_config(cfg);
+      try {
+        run_coupled_beat(cfg, run, opts->quiet);
+      } catch (const Error& e) {
+        run.finish(std::string("failed: ") + e.what());
+        throw;
+      }
+      run.finish("completed");
+      std::cout << "run folder: " << run.path().string() << "\n";
+      return;
+    }
     if (!opts->quiet)
       std::cerr << "beatfield beat: the heart does not contract yet (mechanics, circulation and "
                    "the moving-heart\n  coupling are still to come): this beat runs on the fixed "

@@ -1,6 +1,7 @@
 #include "studies/study_schema.hpp"
 
 #include "ep/ionic_model.hpp"
+#include "ep/tension_model.hpp"
 
 namespace beatfield {
 
@@ -93,6 +94,24 @@ const Schema& study_schema() {
                          "sinus-node stimulus to the first ventricular root site"));
     s.add(number_setting("beat.stimulus_uA_per_cm3", 100000.0, "uA/cm^3", 0, 1e8,
                          "strength of the sinus-node and root-site stimuli (2 ms)"));
+    s.add(number_setting("mech.dt_ms", 1.0, "ms", 0.01, 50,
+                         "electromechanical coupling step: one mechanics step, EP sub-steps "
+                         "inside"));
+    s.add(choice_setting("mech.linear_solver", "umfpack", {"umfpack", "block", "symmetric"},
+                         "linear solver of the heart's Newton iterations"));
+    s.add(choice_setting("mech.tension_model", "land2017", ep::tension_model_ids(),
+                         "active tension model at every EP node"));
+    s.add(number_setting("mech.newmark_gamma", 0.6, "", 0.5, 1,
+                         "Newmark gamma, beta = (gamma + 1/2)^2 / 4; above 1/2 the scheme damps "
+                         "the highest frequencies, which the trapezoidal rule (0.5) leaves to "
+                         "ring when the valves switch"));
+    s.add(integer_setting("mech.reload_steps", 4, 1, 1000,
+                          "load steps of the passive inflation to the diastatic pressures"));
+    s.add(number_setting("mech.contact_penalty_kPa_per_mm", 200.0, "kPa/mm", 0, 1e6,
+                         "pericardium: penalty of the epicardium against the sac (0: no "
+                         "contact)"));
+    s.add(number_setting("mech.output_every_ms", 5.0, "ms", 0.01, 1e5,
+                         "interval of the deforming-heart frames"));
     s.add(number_setting("forward.monodomain_along_S_per_m", 0.1334, "S/m", 1e-6, 100,
                          "forward --model: myocardial monodomain conductivity along fibres (the "
                          "Niederer et al. 2011 harmonic mean); sigma_i and sigma_e follow from the "

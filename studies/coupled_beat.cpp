@@ -1,0 +1,240 @@
+#include "studies/coupled_beat.hpp"
+
+#include "core/error.hpp"
+#include "core/io/xdmf.hpp"
+#include "core/progress.hpp"
+#include "data/model_labels.hpp"
+#include "studies/electromechanics.hpp"
+#include "studies/heart_mechanics.hpp"
+#include "studies/hemodynamics_report.hpp"
+#include "studies/model_cache.hpp"
+#include "studies/whole_heart_ep.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
+
+namespace beatfield {
+namespace {
+
+constexpr double kKpaPerMmHg = 0.133322;
+
+// Solid vertices of cells of label a that are also vertices of cells of labels b (and c).
+std::vector<int> shared_vertices(const TetMesh& m, int a, int b, int c = -1) {
+  std::vector<int> mask(m.num_points(), 0);
+  auto mark = [&](int label, int bit) {
+    for (int k = 0; k < m.num_cells(); ++k)
+      if (m.labels[k] == label)
+        for (int v = 0; v < 4; ++v) mask[m.cells(v, k)] |= bit;
+  };
+  mark(a, 1), mark(b, 2);
+  if (c >= 0) mark(c, 4);
+  const int all = c >= 0 ? 7 : 3;
+  std::vector<int> out;
+  for (int i = 0; i < m.num_points(); ++i)
+    if (mask[i] == all) out.push_back(i);
+  return out;
+}
+
+// Motion of the heart that the metrics describe: AV-plane descent (mm toward the apex,
+// mean over the annulus nodes next to each ventricle and the septum) and the rotation (deg,
+// about the long axis, positive counter-clockwise seen from the apex) of the LV's apical and
+// basal fifths.
+class HeartMotion {
+public:
+  HeartMotion(const TetMesh& solid, const Eigen::Vector3d& apex, const Eigen::Vector3d& axis)
+      : X_(solid.points), apex_(apex), axis_(axis.normalized()) {
+    lv_ = shared_vertices(solid, data::kValvePlane, data::kLvMyocardium);
+    rv_ = shared_vertices(solid, data::kValvePlane, data::kRvMyocardium);
+    septum_ = shared_vertices(solid, data::kValvePlane, data::kLvMyocardium, data::kRvMyocardium);
+    std::vector<int> lv_nodes;
+    double length = 0;
+    for (int k = 0; k < solid.num_cells(); ++k)
+      if (solid.labels[k] == data::kLvMyocardium)
+        for (int v = 0; v < 4; ++v) lv_nodes.push_back(solid.cells(v, k));
+    std::sort(lv_nodes.begin(), lv_nodes.end());
+    lv_nodes.erase(std::unique(lv_nodes.begin(), lv_nodes.end()), lv_nodes.end());
+    for (int i : lv_nodes) length = std::max(length, height(X_.col(i)));
+    for (int i : lv_nodes) {
+      const double h = height(X_.col(i)) / length;
+      if (h < 0.2) apical_.push_back(i);
+      if (h > 0.8) basal_.push_back(i);
+    }
+  }
+  double height(const Eigen::Vector3d& x) const { return (x - apex_).dot(axis_); }
+  // Mean descent of a node set between positions x0 and x (mm).
+  double descent(const std::vector<int>& set, const Eigen::Matrix3Xd& x0,
+                 const Eigen::Matrix3Xd& x) const {
+    if (set.empty()) return std::numeric_limits<double>::quiet_NaN();
+    double d = 0;
+    for (int i : set) d += height(x0.col(i)) - height(x.col(i));
+    return d / set.size();
+  }
+  double rotation_deg(const std::vector<int>& set, const Eigen::Matrix3Xd& x0,
+                      const Eigen::Matrix3Xd& x) const {
+    if (set.empty()) return std::numeric_limits<double>::quiet_NaN();
+    // About the ring's own centroid line, so a sideways shift is not counted as a rotation.
+    Eigen::Vector3d c0 = Eigen::Vector3d::Zero(), c1 = Eigen::Vector3d::Zero();
+    for (int i : set) c0 += x0.col(i), c1 += x.col(i);
+    c0 /= set.size(), c1 /= set.size();
+    double sum = 0;
+    for (int i : set) {
+      Eigen::Vector3d r0 = x0.col(i) - c0, r1 = x.col(i) - c1;
+      r0 -= r0.dot(axis_) * axis_, r1 -= r1.dot(axis_) * axis_;
+      sum += std::atan2(axis_.dot(r0.cross(r1)), r0.dot(r1));
+    }
+    return sum / set.size() * 180 / M_PI;
+  }
+  const std::vector<int>& lv() const { return lv_; }
+  const std::vector<int>& rv() const { return rv_; }
+  const std::vector<int>& septum() const { return septum_; }
+  const std::vector<int>& apical() const { return apical_; }
+  const std::vector<int>& basal() const { return basal_; }
+
+private:
+  Eigen::Matrix3Xd X_;
+  Eigen::Vector3d apex_, axis_;
+  std::vector<int> lv_, rv_, septum_, apical_, basal_;
+};
+
+} // namespace
+
+void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet) {
+  auto say = [quiet](const std::string& s) {
+    if (!quiet) std::printf("%s\n", s.c_str());
+  };
+  data::HeartModel model;
+  {
+    RunFolder::Stage stage(run, "model");
+    model = cached_model(cfg, quiet);
+  }
+  WholeHeartEp heart(model, cfg);
+  run.add_stage_time("ep_preparation", heart.preparation_seconds());
+  ep::MonodomainSolver& ep = heart.solver();
+
+  HeartSolid h = heart_solid(model);
+  const double penalty = cfg.get_double("mech.contact_penalty_kPa_per_mm");
+  if (penalty > 0) {
+    ContactCondition contact;
+    contact.surface = {h.epicardium, "epicardium"};
+    contact.obstacle_points_mm = h.sac_points_mm;
+    contact.obstacle_triangles = h.sac_triangles;
+    contact.penalty_kPa_per_mm = penalty;
+    h.problem.contact.push_back(contact);
+  }
+  NewtonOptions newton;
+  newton.linear_solver = cfg.get_string("mech.linear_solver");
+  newton.absolute_tolerance = 1e-5, newton.relative_tolerance = 1e-6;
+  SolidSolver solid(h.problem, newton);
+  say("heart solid: " + std::to_string(h.problem.mesh.num_cells()) + " P2 tets, " +
+      std::to_string(solid.num_dofs()) + " unknowns");
+
+  // Passive inflation to the diastatic pressures (LV 7.3, RV 6.5, atria 5 mmHg).
+  const double diastatic_mmHg[4] = {7.3, 6.5, 5.0, 5.0}; // lv, rv, la, ra surfaces
+  {
+    RunFolder::Stage stage(run, "reload");
+    const LoadPathReport r = solid.solve_load_path(
+        [&](double s) {
+          for (int k = 0; k < 4; ++k) solid.set_pressure(k, s * diastatic_mmHg[k] * kKpaPerMmHg);
+        },
+        cfg.get_int("mech.reload_steps"));
+    if (!r.completed)
+      throw Error("mechanics: the passive inflation to the diastatic pressures failed at load " +
+                  std::to_string(r.reached) + ": " + r.failure);
+    say("inflated to the diastatic pressures: " + std::to_string(r.newton_iterations) +
+        " Newton iterations");
+  }
+  NewmarkOptions newmark;
+  newmark.gamma = cfg.get_double("mech.newmark_gamma");
+  newmark.beta = 0.25 * (newmark.gamma + 0.5) * (newmark.gamma + 0.5);
+  solid.start_dynamics(newmark);
+
+  mechanics::CirculationParams params;
+  params.period_ms = cfg.get_double("beat.cycle_length_ms");
+  mechanics::CavityCirculationCoupling coupling(solid, h.chambers,
+                                                mechanics::ClosedLoopCirculation(params));
+  const ElectromechanicalMapping mapping(model.ep, h.problem.mesh, solid.gauss_point_positions(),
+                                         solid.gauss_points_per_cell());
+  run.set_metric("ep_outside_mechanics_mm", mapping.max_ep_outside_mm());
+  const auto tension = ep::make_tension_model(cfg.get_string("mech.tension_model"));
+  ElectromechanicsSettings settings;
+  settings.dt_ms = cfg.get_double("mech.dt_ms");
+  ElectromechanicalBeat beat(ep, *tension, mapping, solid, coupling, settings);
+
+  const HeartMotion motion(h.problem.mesh, model.apex_mm, model.long_axis);
+  const Eigen::Matrix3Xd x_start = solid.current_points();
+  io::XdmfWriter heart_series(run.file("heart.xdmf"), h.problem.mesh, true);
+  TetMesh ep_mesh = model.ep;
+  io::XdmfWriter vm_series(run.file("vm.xdmf"), ep_mesh, true);
+  auto write_frames = [&](double t, bool heart_frame, bool vm_frame) {
+    const Eigen::Matrix3Xd x = solid.current_points();
+    if (heart_frame)
+      heart_series.write_frame(t, {{"displacement_mm", x - h.problem.mesh.points}}, {}, &x);
+    if (vm_frame) {
+      const Eigen::Matrix3Xd u = x - h.problem.mesh.points;
+      const Eigen::Matrix3Xd y = model.ep.points + mapping.displacement_at_ep(u);
+      vm_series.write_frame(t,
+                            {{"vm_mV", ep.potential_mV().transpose()},
+                             {"tension_kPa", beat.tension_kPa().transpose()}},
+                            {}, &y);
+    }
+  };
+  std::vector<mechanics::HemodynamicSample> samples{beat.sample()};
+  write_frames(0, true, true);
+  const double duration = cfg.get_double("beat.duration_ms");
+  const double heart_every = cfg.get_double("mech.output_every_ms"),
+               vm_every = cfg.get_double("beat.vm_every_ms");
+  const int steps = static_cast<int>(std::ceil(duration / settings.dt_ms - 1e-9));
+  double ep_s = 0, tension_s = 0, mech_s = 0, esv = 1e300;
+  double twist_apex = 0, twist_base = 0, avpd_lv = 0, avpd_rv = 0, avpd_septum = 0;
+  int pressure_iterations = 0, cuts = 0;
+  std::string failure;
+  Progress progress("coupled beat", steps, quiet);
+  for (int k = 0; k < steps; ++k) {
+    const ElectromechanicalStep r = beat.step();
+    ep_s += r.ep_s, tension_s += r.tension_s, mech_s += r.mechanics_s;
+    pressure_iterations += r.pressure_iterations, cuts += r.cuts;
+    if (!r.converged) {
+      failure = r.failure;
+      break;
+    }
+    samples.push_back(beat.sample());
+    const double t = beat.time_ms();
+    const Eigen::Matrix3Xd x = solid.current_points();
+    avpd_lv = std::max(avpd_lv, motion.descent(motion.lv(), x_start, x));
+    avpd_rv = std::max(avpd_rv, motion.descent(motion.rv(), x_start, x));
+    avpd_septum = std::max(avpd_septum, motion.descent(motion.septum(), x_start, x));
+    if (samples.back().volume_mL[mechanics::ClosedLoopCirculation::LV] < esv) {
+      esv = samples.back().volume_mL[mechanics::ClosedLoopCirculation::LV];
+      twist_apex = motion.rotation_deg(motion.apical(), x_start, x);
+      twist_base = motion.rotation_deg(motion.basal(), x_start, x);
+    }
+    auto due = [&](double every) {
+      return std::fmod(t + 1e-6, every) < settings.dt_ms - 1e-9 || k + 1 == steps;
+    };
+    write_frames(t, due(heart_every), due(vm_every));
+    progress.update(k + 1);
+  }
+  progress.finish();
+  run.add_stage_time("ep", ep_s);
+  run.add_stage_time("tension", tension_s);
+  run.add_stage_time("mechanics_and_circulation", mech_s);
+  report_hemodynamics(run, samples, samples);
+  run.set_metrics(
+      {{"avpd_lv_mm", avpd_lv},
+       {"avpd_rv_mm", avpd_rv},
+       {"avpd_septum_mm", avpd_septum},
+       {"twist_apex_deg", twist_apex},
+       {"twist_base_deg", twist_base},
+       {"mech_unknowns", solid.num_dofs()},
+       {"coupling_steps", static_cast<int>(samples.size()) - 1},
+       {"pressure_iterations", pressure_iterations},
+       {"step_cuts", cuts},
+       {"min_det_F", solid.min_jacobian()},
+       {"seconds_per_simulated_ms", (ep_s + tension_s + mech_s) / std::max(1e-9, beat.time_ms())}});
+  if (!failure.empty())
+    throw Error("coupled beat stopped at " + std::to_string(beat.time_ms()) + " ms (" + failure +
+                "); the outputs up to there are written");
+}
+
+} // namespace beatfield
