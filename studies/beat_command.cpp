@@ -13,18 +13,21 @@ void register_beat_command(CLI::App& app) {
   auto opts = std::make_shared<CommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "beat", "the main job: one heart beat on the built-in heart-in-torso with ECG outputs");
-  auto no_torso = std::make_shared<bool>(false);
+  auto no_torso = std::make_shared<bool>(false), dynamic = std::make_shared<bool>(false);
   cmd->add_flag("--no-torso", *no_torso,
                 "the electromechanical beat without the torso: EP, tension, the contracting "
                 "heart with its circulation ([mech] settings); no ECG");
+  cmd->add_flag("--dynamic", *dynamic,
+                "the electromechanical beat with the ECG of the moving heart: the layer remeshed "
+                "and the forward problem solved every beat.output_every_ms");
   opts->add_to(*cmd);
-  cmd->callback([opts, no_torso] {
+  cmd->callback([opts, no_torso, dynamic] {
     const Config cfg = opts->resolve();
-    if (*no_torso) {
-      RunFolder run("beat-mechanics", opts->out, command_line());
+    if (*no_torso || *dynamic) {
+      RunFolder run(*dynamic ? "beat-dynamic" : "beat-mechanics", opts->out, command_line());
       run.set_config(cfg);
       try {
-        run_coupled_beat(cfg, run, opts->quiet);
+        run_coupled_beat(cfg, run, opts->quiet, *dynamic && !*no_torso);
       } catch (const Error& e) {
         run.finish(std::string("failed: ") + e.what());
         throw;

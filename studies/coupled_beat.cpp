@@ -4,10 +4,14 @@
 #include "core/io/xdmf.hpp"
 #include "core/progress.hpp"
 #include "data/model_labels.hpp"
+#include "ecg/ecg_csv.hpp"
+#include "ecg/leads.hpp"
+#include "studies/beat_outputs.hpp"
 #include "studies/electromechanics.hpp"
 #include "studies/heart_mechanics.hpp"
 #include "studies/hemodynamics_report.hpp"
 #include "studies/model_cache.hpp"
+#include "studies/moving_torso_forward.hpp"
 #include "studies/whole_heart_ep.hpp"
 
 #include <Eigen/Geometry>
@@ -97,9 +101,70 @@ private:
   std::vector<int> lv_, rv_, septum_, apical_, basal_;
 };
 
+// The torso's part of the dynamic beat: the conductor's myocardium follows the solid (through the
+// EP nodes' P2 interpolation), the rest of the heart its harmonic extension, the layer is
+// remeshed, and leads and BSPM are recorded per frame.
+class DynamicTorso {
+public:
+  DynamicTorso(const data::HeartModel& model, const Config& cfg, const WholeHeartEp& heart,
+               const ElectromechanicalMapping& mapping, RunFolder& run)
+      : model_(model), mapping_(mapping),
+        forward_(model, cfg,
+                 bidomain_from_monodomain(heart.calibration().sigma_along_S_per_m,
+                                          heart.calibration().sigma_across_S_per_m),
+                 bidomain_from_monodomain(heart.atrial_calibration().sigma_along_S_per_m,
+                                          heart.atrial_calibration().sigma_across_S_per_m)),
+        bspm_(run.file("bspm.xdmf"), forward_.body_surface().points,
+              forward_.body_surface().triangles, forward_.body_surface().labels, false) {
+    leads_.fs_hz = 1000.0 / cfg.get_double("beat.output_every_ms");
+    leads_.leads.assign(ecg::kTwelveLeads.begin(), ecg::kTwelveLeads.end());
+    leads_.source = "beatfield beat (dynamic: contracting heart, layer remeshed per frame)";
+  }
+  // One frame at the solid's displacement u (3 x solid nodes) and Vm on the EP nodes.
+  void record(double t_ms, const Eigen::Matrix3Xd& u, const Eigen::VectorXd& vm) {
+    Eigen::Matrix3Xd U = Eigen::Matrix3Xd::Zero(3, model_.conductor.num_points());
+    const Eigen::Matrix3Xd at_ep = mapping_.displacement_at_ep(u);
+    for (size_t i = 0; i < model_.ep_to_conductor.size(); ++i)
+      U.col(model_.ep_to_conductor[i]) = at_ep.col(static_cast<Eigen::Index>(i));
+    forward_.move(U);
+    const MovingTorsoForward::Cost& c = forward_.last_cost();
+    remesh_s_ += c.remesh_s, setup_s_ += c.move_s + c.setup_s;
+    const TorsoForward::Frame f = forward_.solve(vm);
+    const int k = static_cast<int>(leads_.mV.rows());
+    leads_.mV.conservativeResize(k + 1, 12);
+    leads_.mV.row(k) = ecg::twelve_leads(f.electrodes_mV).transpose();
+    bspm_.write_frame(t_ms, {{"phi_mV", f.bspm_mV.transpose()}});
+    frames_.conservativeResize(f.bspm_mV.size(), k + 1);
+    frames_.col(k) = f.bspm_mV;
+    if (k % 10 == 0) ecg::write_ecg_csv(run_file_, leads_);
+  }
+  void set_partial_file(const std::filesystem::path& p) { run_file_ = p; }
+  void finish(const Config& cfg, RunFolder& run) {
+    if (leads_.mV.rows() == 0) return;
+    write_ecg_outputs(run, leads_, "dynamic (contracting heart)",
+                      "beatfield beat: 12-lead ECG (" + model_.name + ", contracting heart)");
+    write_bspm_figures(cfg, forward_.body_surface(), frames_, 1000.0 / leads_.fs_hz, model_, run);
+    run.add_stage_time("layer_remesh", remesh_s_);
+    run.add_stage_time("forward_setup", setup_s_);
+    run.set_metrics({{"remesh_s_per_frame", remesh_s_ / leads_.mV.rows()},
+                     {"forward_setup_s_per_frame", setup_s_ / leads_.mV.rows()},
+                     {"lead_II_max_mV", leads_.mV.col(1).maxCoeff()}});
+  }
+
+private:
+  const data::HeartModel& model_;
+  const ElectromechanicalMapping& mapping_;
+  MovingTorsoForward forward_;
+  io::XdmfWriter bspm_;
+  ecg::EcgRecord leads_;
+  Eigen::MatrixXd frames_;
+  std::filesystem::path run_file_;
+  double remesh_s_ = 0, setup_s_ = 0;
+};
+
 } // namespace
 
-void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet) {
+void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, bool with_torso) {
   auto say = [quiet](const std::string& s) {
     if (!quiet) std::printf("%s\n", s.c_str());
   };
@@ -179,8 +244,19 @@ void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet) {
                             {}, &y);
     }
   };
+  std::unique_ptr<DynamicTorso> torso;
+  if (with_torso) {
+    RunFolder::Stage stage(run, "torso_setup");
+    torso = std::make_unique<DynamicTorso>(model, cfg, heart, mapping, run);
+    torso->set_partial_file(run.file("leads.csv"));
+  }
+  const double ecg_every = cfg.get_double("beat.output_every_ms");
+  auto record_ecg = [&](double t) {
+    if (torso) torso->record(t, solid.current_points() - h.problem.mesh.points, ep.potential_mV());
+  };
   std::vector<mechanics::HemodynamicSample> samples{beat.sample()};
   write_frames(0, true, true);
+  record_ecg(0);
   const double duration = cfg.get_double("beat.duration_ms");
   const double heart_every = cfg.get_double("mech.output_every_ms"),
                vm_every = cfg.get_double("beat.vm_every_ms");
@@ -213,6 +289,14 @@ void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet) {
       return std::fmod(t + 1e-6, every) < settings.dt_ms - 1e-9 || k + 1 == steps;
     };
     write_frames(t, due(heart_every), due(vm_every));
+    if (due(ecg_every)) {
+      try {
+        record_ecg(t);
+      } catch (const Error& e) {
+        failure = std::string("the moving conductor failed: ") + e.what();
+        break;
+      }
+    }
     progress.update(k + 1);
   }
   progress.finish();
@@ -220,6 +304,7 @@ void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet) {
   run.add_stage_time("tension", tension_s);
   run.add_stage_time("mechanics_and_circulation", mech_s);
   report_hemodynamics(run, samples, samples);
+  if (torso) torso->finish(cfg, run);
   run.set_metrics(
       {{"avpd_lv_mm", avpd_lv},
        {"avpd_rv_mm", avpd_rv},

@@ -10,8 +10,11 @@ namespace beatfield {
 // loop and the epicardium in penalty contact with the pericardial sac ([mech] settings).
 // Writes circulation.csv, pv_loops.png, pressure_volume.png, heart.xdmf (the deforming solid),
 // vm.xdmf (Vm on the moving EP mesh) and metrics (EF, volumes, pressures, phase starts, AV-plane
-// descent, apical and basal twist). A step that fails after its retries stops the run with the
-// outputs so far and an Error naming the time.
-void run_coupled_beat(const Config& config, RunFolder& run, bool quiet);
+// descent, apical and basal twist). With `torso`, every beat.output_every_ms the conductor's heart
+// takes the solid's displacement, the pericardial layer is remeshed, and the forward problem
+// gives the 12 leads (leads.csv, WFDB, ecg.png) and the BSPM (bspm.xdmf, maps, movie). A step
+// whose mechanics or remesh fails stops the run with the outputs so far and an Error naming the
+// time.
+void run_coupled_beat(const Config& config, RunFolder& run, bool quiet, bool torso);
 
 } // namespace beatfield

@@ -5,11 +5,9 @@
 #include "core/io/xdmf.hpp"
 #include "core/progress.hpp"
 #include "data/model_labels.hpp"
-#include "ecg/bspm_plot.hpp"
 #include "ecg/ecg_csv.hpp"
-#include "ecg/ecg_plot.hpp"
 #include "ecg/leads.hpp"
-#include "ecg/wfdb.hpp"
+#include "studies/beat_outputs.hpp"
 #include "studies/model_cache.hpp"
 #include "studies/torso_forward.hpp"
 #include "studies/whole_heart_ep.hpp"
@@ -17,61 +15,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 
 namespace beatfield {
-namespace {
-
-// BSPM maps at chosen instants (beat.bspm_map_times_ms, or the peaks of the surface RMS in the
-// QRS and after it) and a movie of the whole run.
-void write_bspm_figures(const Config& cfg, const SurfaceMesh& body, const Eigen::MatrixXd& frames,
-                        double every_ms, const data::HeartModel& model, RunFolder& run) {
-  std::vector<ecg::MapMarker> markers;
-  for (const auto& e : model.electrodes) markers.push_back({e.name, e.position_mm});
-  const Eigen::RowVectorXd rms = (frames.array().square().colwise().mean()).sqrt();
-  std::vector<int> instants;
-  const std::string times = cfg.get_string("beat.bspm_map_times_ms");
-  if (times == "auto") {
-    const int qrs_end =
-        std::min<int>(static_cast<int>((cfg.get_double("beat.av_delay_ms") + 150) / every_ms),
-                      static_cast<int>(frames.cols()));
-    Eigen::Index peak;
-    if (qrs_end > 0) rms.head(qrs_end).maxCoeff(&peak), instants.push_back(static_cast<int>(peak));
-    if (qrs_end < frames.cols())
-      rms.tail(frames.cols() - qrs_end).maxCoeff(&peak),
-          instants.push_back(qrs_end + static_cast<int>(peak));
-  } else {
-    std::stringstream in(times);
-    for (std::string item; std::getline(in, item, ',');) {
-      const double t = std::stod(item);
-      const int k = static_cast<int>(std::lround(t / every_ms));
-      if (k < 0 || k >= frames.cols())
-        throw Error("beat.bspm_map_times_ms: " + item + " ms is outside the run");
-      instants.push_back(k);
-    }
-  }
-  for (int k : instants) {
-    const double range = frames.col(k).cwiseAbs().maxCoeff();
-    char name[64], title[128];
-    std::snprintf(name, sizeof name, "bspm_%gms.png", k * every_ms);
-    std::snprintf(title, sizeof title, "BSPM at %g ms (WCT reference), isolines every %.2g mV",
-                  k * every_ms, range / 10);
-    ecg::write_bspm_png(run.file(name),
-                        ecg::draw_bspm(body, frames.col(k), range, range / 10, markers, title));
-  }
-  const int step =
-      std::max(1, static_cast<int>(std::lround(cfg.get_double("beat.movie_every_ms") / every_ms)));
-  const double range = frames.cwiseAbs().maxCoeff();
-  ecg::BspmMovie movie(run.file("bspm.avi"), 10);
-  for (int k = 0; k < frames.cols(); k += step) {
-    char title[96];
-    std::snprintf(title, sizeof title, "BSPM %g ms", k * every_ms);
-    movie.add(ecg::draw_bspm(body, frames.col(k), range, range / 10, markers, title));
-  }
-}
-
-} // namespace
-
 void run_heart_beat(const Config& cfg, RunFolder& run, bool quiet) {
   using clock = std::chrono::steady_clock;
   auto say = [quiet](const std::string& s) {
@@ -152,14 +97,12 @@ void run_heart_beat(const Config& cfg, RunFolder& run, bool quiet) {
   progress.finish();
   run.add_stage_time("ep", ep_s);
   run.add_stage_time("forward_solves", fwd_s);
-  ecg::write_ecg_csv(run.file("leads.csv"), leads);
-  ecg::write_wfdb(run.file("leads"), leads);
+  write_ecg_outputs(run, leads, "static end-diastatic geometry",
+                    "beatfield beat: 12-lead ECG (" + model.name + ", fixed geometry)");
   {
     RunFolder::Stage stage(run, "bspm_figures");
     write_bspm_figures(cfg, forward.body_surface(), bspm_frames, every, model, run);
   }
-  ecg::plot_twelve_leads(run.file("ecg.png"), {{&leads, "static end-diastatic geometry", 0}},
-                         "beatfield beat: 12-lead ECG (" + model.name + ", fixed geometry)");
   TetMesh maps = ep;
   maps.point_data["activation_ms"] = solver.activation_ms().transpose();
   maps.point_data["apd90_ms"] = solver.apd90_ms().transpose();

@@ -20,13 +20,14 @@ MovingTorsoForward::MovingTorsoForward(const data::HeartModel& model, const Conf
                   " lies inside the pericardial layer");
     ep_to_conductor_.push_back(remesher_.node_index()[i]);
   }
-  tissue_node_.assign(m.num_points(), 0);
+  myocardium_node_.assign(m.num_points(), 0);
   for (int c = 0; c < m.num_cells(); ++c)
-    if (data::is_heart_solid(m.labels[c]))
-      for (int k = 0; k < 4; ++k) tissue_node_[m.cells(k, c)] = 1;
-  blood_ = submesh(m, data::is_blood, &blood_node_);
-  for (int i = 0; i < blood_.num_points(); ++i)
-    if (tissue_node_[blood_node_[i]]) blood_wall_.push_back(i);
+    if (data::is_myocardium(m.labels[c]))
+      for (int k = 0; k < 4; ++k) myocardium_node_[m.cells(k, c)] = 1;
+  passive_ = submesh(
+      m, [](int l) { return data::is_heart(l) && !data::is_myocardium(l); }, &passive_node_);
+  for (int i = 0; i < passive_.num_points(); ++i)
+    if (myocardium_node_[passive_node_[i]]) passive_fixed_.push_back(i);
   forward_ = std::make_unique<TorsoForward>(model, *conductor_, model.ep_to_conductor, config,
                                             ventricles, atria);
 }
@@ -39,14 +40,14 @@ void MovingTorsoForward::move(const Eigen::Matrix3Xd& u, const FieldMap* fibre_f
   auto start = std::chrono::steady_clock::now();
   Eigen::Matrix3Xd x = m.points;
   for (int i = 0; i < m.num_points(); ++i)
-    if (tissue_node_[i]) x.col(i) += u.col(i);
-  if (blood_.num_points() > 0) {
-    Eigen::MatrixXd wall(3, static_cast<Eigen::Index>(blood_wall_.size()));
-    for (size_t k = 0; k < blood_wall_.size(); ++k)
-      wall.col(k) = u.col(blood_node_[blood_wall_[k]]);
-    const Eigen::MatrixXd ub = harmonic_extension(blood_, blood_wall_, wall);
-    for (int i = 0; i < blood_.num_points(); ++i)
-      if (!tissue_node_[blood_node_[i]]) x.col(blood_node_[i]) += ub.col(i);
+    if (myocardium_node_[i]) x.col(i) += u.col(i);
+  if (passive_.num_points() > 0) {
+    Eigen::MatrixXd fixed(3, static_cast<Eigen::Index>(passive_fixed_.size()));
+    for (size_t k = 0; k < passive_fixed_.size(); ++k)
+      fixed.col(k) = u.col(passive_node_[passive_fixed_[k]]);
+    const Eigen::MatrixXd up = harmonic_extension(passive_, passive_fixed_, fixed);
+    for (int i = 0; i < passive_.num_points(); ++i)
+      if (!myocardium_node_[passive_node_[i]]) x.col(passive_node_[i]) += up.col(i);
   }
   cost_ = {};
   cost_.move_s = seconds_since(start);

@@ -6,10 +6,11 @@
 
 namespace beatfield {
 
-// The forward problem with the heart moved inside the fixed torso: the heart's tissue nodes take
-// a given displacement, the blood pools follow by harmonic extension of their walls'
-// displacement, the pericardial layer is remeshed between the moved epicardium and the fixed
-// cavity wall (torso::LayerRemesher), and the conductor is assembled and factorized anew.
+// The forward problem with the heart moved inside the fixed torso: the myocardium's nodes take a
+// given displacement, the rest of the heart (blood pools, valves, fat, vessel stubs) follows by
+// harmonic extension of it, the pericardial layer is remeshed between the moved epicardium and
+// the fixed cavity wall (torso::LayerRemesher), and the conductor is assembled and factorized
+// anew.
 class MovingTorsoForward {
 public:
   MovingTorsoForward(const data::HeartModel& model, const Config& config,
@@ -17,13 +18,14 @@ public:
                      const std::optional<BidomainConductivity>& atria = std::nullopt);
 
   struct Cost {
-    double move_s = 0, remesh_s = 0, setup_s = 0; // blood extension; TetGen + checks; FE + CHOLMOD
+    double move_s = 0, remesh_s = 0, setup_s = 0; // extension; TetGen + checks; FE + CHOLMOD
     torso::LayerRemeshReport layer;
   };
-  // `tissue_displacement_mm` (3 x conductor nodes) is read at the nodes of heart-tissue cells;
+  // `myocardium_displacement_mm` (3 x conductor nodes) is read at the myocardium's nodes;
   // `fibre_frame` (optional: "fibre" and "sheet", 3 x conductor nodes, pushed forward with F)
   // replaces the model's. Error (with the remesher's diagnosis) when the layer cannot be remeshed.
-  void move(const Eigen::Matrix3Xd& tissue_displacement_mm, const FieldMap* fibre_frame = nullptr);
+  void move(const Eigen::Matrix3Xd& myocardium_displacement_mm,
+            const FieldMap* fibre_frame = nullptr);
   // Vm (mV) on the EP nodes, on the conductor of the last move (the model's before any).
   TorsoForward::Frame solve(const Eigen::VectorXd& vm_ep_mV) const {
     return forward_->solve(vm_ep_mV);
@@ -39,10 +41,10 @@ private:
   BidomainConductivity ventricles_;
   std::optional<BidomainConductivity> atria_;
   torso::LayerRemesher remesher_;
-  std::vector<int> ep_to_conductor_; // into remeshed conductors
-  std::vector<char> tissue_node_;    // conductor nodes of heart-tissue cells
-  TetMesh blood_;                    // the blood pools, with their conductor nodes
-  std::vector<int> blood_node_, blood_wall_;
+  std::vector<int> ep_to_conductor_;  // into remeshed conductors
+  std::vector<char> myocardium_node_; // conductor nodes of myocardium cells
+  TetMesh passive_;                   // the rest of the heart, with its conductor nodes
+  std::vector<int> passive_node_, passive_fixed_;
   std::unique_ptr<TetMesh> conductor_;
   std::unique_ptr<TorsoForward> forward_;
   Cost cost_;
