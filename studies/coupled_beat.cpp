@@ -196,6 +196,9 @@ void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, bool with_t
 
   // Passive inflation to the diastatic pressures (LV 7.3, RV 6.5, atria 5 mmHg).
   const double diastatic_mmHg[4] = {7.3, 6.5, 5.0, 5.0}; // lv, rv, la, ra surfaces
+  say("inflating to the diastatic pressures in " +
+      std::to_string(cfg.get_int("mech.reload_steps")) +
+      " load steps (minutes on the coarse preset)");
   {
     RunFolder::Stage stage(run, "reload");
     const LoadPathReport r = solid.solve_load_path(
