@@ -124,9 +124,19 @@ public:
   void record(double t_ms, const Eigen::Matrix3Xd& u, const Eigen::VectorXd& vm) {
     Eigen::Matrix3Xd U = Eigen::Matrix3Xd::Zero(3, model_.conductor.num_points());
     const Eigen::Matrix3Xd at_ep = mapping_.displacement_at_ep(u);
-    for (size_t i = 0; i < model_.ep_to_conductor.size(); ++i)
-      U.col(model_.ep_to_conductor[i]) = at_ep.col(static_cast<Eigen::Index>(i));
-    forward_.move(U);
+    // Fibre and sheet pushed forward with F at the myocardium's nodes (the sheet is made
+    // orthogonal to the fibre where the conductivity tensors are built).
+    const std::vector<Eigen::Matrix3d> F = mapping_.deformation_gradients(u);
+    FieldMap frame{{"fibre", model_.conductor.point_data.at("fibre")},
+                   {"sheet", model_.conductor.point_data.at("sheet")}};
+    for (size_t i = 0; i < model_.ep_to_conductor.size(); ++i) {
+      const int c = model_.ep_to_conductor[i];
+      U.col(c) = at_ep.col(static_cast<Eigen::Index>(i));
+      for (auto& [name, field] : frame)
+        field.col(c) =
+            (F[i] * model_.ep.point_data.at(name).col(static_cast<Eigen::Index>(i))).normalized();
+    }
+    forward_.move(U, &frame);
     const MovingTorsoForward::Cost& c = forward_.last_cost();
     remesh_s_ += c.remesh_s, setup_s_ += c.move_s + c.setup_s;
     const TorsoForward::Frame f = forward_.solve(vm);

@@ -74,6 +74,21 @@ Eigen::Matrix3Xd ElectromechanicalMapping::displacement_at_ep(const Eigen::Matri
   return (mech_to_ep_ * u.transpose()).transpose();
 }
 
+Eigen::Matrix3d ElectromechanicalMapping::gradient_at(int i, const Eigen::Matrix3Xd& field) const {
+  Eigen::Matrix3d g = Eigen::Matrix3d::Zero();
+  for (int k = 0; k < 10; ++k) g += field.col(mech_.cells(k, ep_cell_[i])) * ep_gradient_[i].row(k);
+  return g;
+}
+
+std::vector<Eigen::Matrix3d>
+ElectromechanicalMapping::deformation_gradients(const Eigen::Matrix3Xd& u) const {
+  const int n = static_cast<int>(ep_cell_.size());
+  std::vector<Eigen::Matrix3d> F(n);
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) F[i] = Eigen::Matrix3d::Identity() + gradient_at(i, u);
+  return F;
+}
+
 void ElectromechanicalMapping::fibre_kinematics(const Eigen::Matrix3Xd& u,
                                                 const Eigen::Matrix3Xd& v, Eigen::VectorXd& stretch,
                                                 Eigen::VectorXd& rate) const {
@@ -81,16 +96,10 @@ void ElectromechanicalMapping::fibre_kinematics(const Eigen::Matrix3Xd& u,
   stretch.resize(n), rate.resize(n);
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) {
-    Eigen::Matrix3d grad_u = Eigen::Matrix3d::Zero(), grad_v = Eigen::Matrix3d::Zero();
-    for (int k = 0; k < 10; ++k) {
-      const int node = mech_.cells(k, ep_cell_[i]);
-      grad_u += u.col(node) * ep_gradient_[i].row(k);
-      grad_v += v.col(node) * ep_gradient_[i].row(k);
-    }
     const Eigen::Vector3d f0 = ep_fibre_.col(i).normalized();
-    const Eigen::Vector3d f = f0 + grad_u * f0; // F f0
+    const Eigen::Vector3d f = f0 + gradient_at(i, u) * f0; // F f0
     stretch(i) = f.norm();
-    rate(i) = f.dot(grad_v * f0) / stretch(i);
+    rate(i) = f.dot(gradient_at(i, v) * f0) / stretch(i);
   }
 }
 

@@ -28,6 +28,8 @@ public:
   Eigen::Matrix3Xd displacement_at_ep(const Eigen::Matrix3Xd& mech_displacement_mm) const;
   // Fibre stretch and its rate (1/ms) at the EP nodes from the mechanics displacement and
   // velocity (mm/ms), 3 x mechanics nodes each.
+  // F = I + grad u at every EP node, from the mechanics displacement (3 x mechanics nodes).
+  std::vector<Eigen::Matrix3d> deformation_gradients(const Eigen::Matrix3Xd& displacement_mm) const;
   void fibre_kinematics(const Eigen::Matrix3Xd& displacement_mm,
                         const Eigen::Matrix3Xd& velocity_mm_per_ms, Eigen::VectorXd& stretch,
                         Eigen::VectorXd& stretch_rate_per_ms) const;
@@ -36,6 +38,7 @@ public:
   double max_gauss_outside_mm() const { return gauss_outside_mm_; } // Gauss points outside EP
 
 private:
+  Eigen::Matrix3d gradient_at(int ep_node, const Eigen::Matrix3Xd& field) const;
   SparseMatrix ep_to_gauss_, mech_to_ep_; // interpolation weights
   // Per EP node: its mechanics cell and dN/dX there (10 x 3), for F.
   std::vector<int> ep_cell_;

@@ -78,12 +78,14 @@ TEST(EmMapping, QuadraticDisplacementAndFibreKinematicsReachTheEpNodesExactly) {
   const Eigen::Matrix3Xd u_ep = map.displacement_at_ep(u);
   Eigen::VectorXd stretch, rate;
   map.fibre_kinematics(u, v, stretch, rate);
+  const std::vector<Eigen::Matrix3d> F_ep = map.deformation_gradients(u);
   const auto& fibre = m.ep.point_data.at("fibre");
   for (int i = 0; i < m.ep.num_points(); ++i) {
     const Eigen::Vector3d X = m.ep.points.col(i), f0 = fibre.col(i);
     ASSERT_LT((u_ep.col(i) - u_of(X)).norm(), 1e-12) << i;
     Eigen::Matrix3d F = Eigen::Matrix3d::Identity() + G;
     F(2, 0) += 2 * q * X(0);
+    ASSERT_LT((F_ep[i] - F).norm(), 1e-12) << i;
     const Eigen::Vector3d Ff = F * f0;
     ASSERT_NEAR(stretch(i), Ff.norm(), 1e-12) << i;
     ASSERT_NEAR(rate(i), Ff.dot(H * f0) / Ff.norm(), 1e-12) << i;
