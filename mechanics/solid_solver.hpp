@@ -72,6 +72,7 @@ public:
   ~SolidSolver();
 
   const SolidProblem& problem() const { return problem_; }
+  void set_verbose(bool verbose) { options_.verbose = verbose; } // a line per Newton iteration
   int num_dofs() const { return kSolidDofs * problem_.mesh.num_points(); }
   int num_gauss_points() const { return static_cast<int>(gauss_weight_.size()); }
   int gauss_points_per_cell() const { return nq_; }

@@ -209,6 +209,7 @@ void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, bool with_t
   say("inflating to the diastatic pressures in " +
       std::to_string(cfg.get_int("mech.reload_steps")) +
       " load steps (minutes on the coarse preset)");
+  solid.set_verbose(!quiet); // minutes of silence otherwise
   {
     RunFolder::Stage stage(run, "reload");
     const LoadPathReport r = solid.solve_load_path(
@@ -222,6 +223,7 @@ void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, bool with_t
     say("inflated to the diastatic pressures: " + std::to_string(r.newton_iterations) +
         " Newton iterations");
   }
+  solid.set_verbose(false);
   NewmarkOptions newmark;
   newmark.gamma = cfg.get_double("mech.newmark_gamma");
   newmark.beta = 0.25 * (newmark.gamma + 0.5) * (newmark.gamma + 0.5);
