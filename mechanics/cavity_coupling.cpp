@@ -8,11 +8,6 @@
 #include <cmath>
 
 namespace beatfield::mechanics {
-namespace {
-
-constexpr double kKpaPerMmHg = 0.133322;
-
-} // namespace
 
 CavityCirculationCoupling::CavityCirculationCoupling(SolidSolver& solid,
                                                      std::vector<FeChamber> chambers,

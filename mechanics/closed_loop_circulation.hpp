@@ -4,6 +4,8 @@
 
 namespace beatfield::mechanics {
 
+inline constexpr double kKpaPerMmHg = 0.133322; // 1 mmHg in kPa
+
 // Time-varying elastance of a heart chamber: E(t) = passive + active * e(t), with e a raised
 // cosine rising over the contraction and falling over the relaxation (Regazzoni et al. 2022,
 // J Comput Phys 457:111083, Eq. 1). Times as fractions of the heart period.

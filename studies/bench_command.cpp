@@ -269,13 +269,13 @@ void bench_heart_mech(const Config& cfg, const std::string& linear_solver, RunFo
   newton.linear_solver = linear_solver;
   newton.verbose = !quiet;
   SolidSolver solver(h.problem, newton);
-  const double mmHg = 0.133322, p_mmHg[4] = {7.3, 6.5, 5.0, 5.0}; // lv, rv, la, ra
+  const auto& p_mmHg = kDiastaticPressures_mmHg;
   std::vector<double> v0;
   for (const auto& c : h.chambers) v0.push_back(cavity_volume_mm3(c.cavity, h.problem.mesh.points));
   const auto t0 = std::chrono::steady_clock::now();
   const LoadPathReport r = solver.solve_load_path(
       [&](double s) {
-        for (int k = 0; k < 4; ++k) solver.set_pressure(k, s * p_mmHg[k] * mmHg);
+        for (int k = 0; k < 4; ++k) solver.set_pressure(k, s * p_mmHg[k] * mechanics::kKpaPerMmHg);
       },
       4);
   const double wall = seconds_since(t0), its = std::max(1, r.newton_iterations);

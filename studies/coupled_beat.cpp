@@ -21,8 +21,6 @@
 namespace beatfield {
 namespace {
 
-constexpr double kKpaPerMmHg = 0.133322;
-
 // Solid vertices of cells of label a that are also vertices of cells of labels b (and c).
 std::vector<int> shared_vertices(const TetMesh& m, int a, int b, int c = -1) {
   std::vector<int> mask(m.num_points(), 0);
@@ -47,7 +45,7 @@ std::vector<int> shared_vertices(const TetMesh& m, int a, int b, int c = -1) {
 class HeartMotion {
 public:
   HeartMotion(const TetMesh& solid, const Eigen::Vector3d& apex, const Eigen::Vector3d& axis)
-      : X_(solid.points), apex_(apex), axis_(axis.normalized()) {
+      : apex_(apex), axis_(axis.normalized()) {
     lv_ = shared_vertices(solid, data::kValvePlane, data::kLvMyocardium);
     rv_ = shared_vertices(solid, data::kValvePlane, data::kRvMyocardium);
     septum_ = shared_vertices(solid, data::kValvePlane, data::kLvMyocardium, data::kRvMyocardium);
@@ -58,9 +56,9 @@ public:
         for (int v = 0; v < 4; ++v) lv_nodes.push_back(solid.cells(v, k));
     std::sort(lv_nodes.begin(), lv_nodes.end());
     lv_nodes.erase(std::unique(lv_nodes.begin(), lv_nodes.end()), lv_nodes.end());
-    for (int i : lv_nodes) length = std::max(length, height(X_.col(i)));
+    for (int i : lv_nodes) length = std::max(length, height(solid.points.col(i)));
     for (int i : lv_nodes) {
-      const double h = height(X_.col(i)) / length;
+      const double h = height(solid.points.col(i)) / length;
       if (h < 0.2) apical_.push_back(i);
       if (h > 0.8) basal_.push_back(i);
     }
@@ -96,7 +94,6 @@ public:
   const std::vector<int>& basal() const { return basal_; }
 
 private:
-  Eigen::Matrix3Xd X_;
   Eigen::Vector3d apex_, axis_;
   std::vector<int> lv_, rv_, septum_, apical_, basal_;
 };
@@ -115,7 +112,8 @@ public:
                  bidomain_from_monodomain(heart.atrial_calibration().sigma_along_S_per_m,
                                           heart.atrial_calibration().sigma_across_S_per_m)),
         bspm_(run.file("bspm.xdmf"), forward_.body_surface().points,
-              forward_.body_surface().triangles, forward_.body_surface().labels, false) {
+              forward_.body_surface().triangles, forward_.body_surface().labels, false),
+        partial_leads_(run.file("leads.csv")) {
     leads_.fs_hz = 1000.0 / cfg.get_double("beat.output_every_ms");
     leads_.leads.assign(ecg::kTwelveLeads.begin(), ecg::kTwelveLeads.end());
     leads_.source = "beatfield beat (dynamic: contracting heart, layer remeshed per frame)";
@@ -146,9 +144,8 @@ public:
     bspm_.write_frame(t_ms, {{"phi_mV", f.bspm_mV.transpose()}});
     frames_.conservativeResize(f.bspm_mV.size(), k + 1);
     frames_.col(k) = f.bspm_mV;
-    if (k % 10 == 0) ecg::write_ecg_csv(run_file_, leads_);
+    if (k % 10 == 0) ecg::write_ecg_csv(partial_leads_, leads_); // kept if the run stops
   }
-  void set_partial_file(const std::filesystem::path& p) { run_file_ = p; }
   void finish(const Config& cfg, RunFolder& run) {
     if (leads_.mV.rows() == 0) return;
     write_ecg_outputs(run, leads_, "dynamic (contracting heart)",
@@ -168,7 +165,7 @@ private:
   io::XdmfWriter bspm_;
   ecg::EcgRecord leads_;
   Eigen::MatrixXd frames_;
-  std::filesystem::path run_file_;
+  std::filesystem::path partial_leads_;
   double remesh_s_ = 0, setup_s_ = 0;
 };
 
@@ -204,8 +201,7 @@ void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, bool with_t
   say("heart solid: " + std::to_string(h.problem.mesh.num_cells()) + " P2 tets, " +
       std::to_string(solid.num_dofs()) + " unknowns");
 
-  // Passive inflation to the diastatic pressures (LV 7.3, RV 6.5, atria 5 mmHg).
-  const double diastatic_mmHg[4] = {7.3, 6.5, 5.0, 5.0}; // lv, rv, la, ra surfaces
+  // Passive inflation to the diastatic pressures.
   say("inflating to the diastatic pressures in " +
       std::to_string(cfg.get_int("mech.reload_steps")) +
       " load steps (minutes on the coarse preset)");
@@ -214,7 +210,8 @@ void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, bool with_t
     RunFolder::Stage stage(run, "reload");
     const LoadPathReport r = solid.solve_load_path(
         [&](double s) {
-          for (int k = 0; k < 4; ++k) solid.set_pressure(k, s * diastatic_mmHg[k] * kKpaPerMmHg);
+          for (int k = 0; k < 4; ++k)
+            solid.set_pressure(k, s * kDiastaticPressures_mmHg[k] * mechanics::kKpaPerMmHg);
         },
         cfg.get_int("mech.reload_steps"));
     if (!r.completed)
@@ -244,14 +241,11 @@ void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, bool with_t
   const HeartMotion motion(h.problem.mesh, model.apex_mm, model.long_axis);
   const Eigen::Matrix3Xd x_start = solid.current_points();
   io::XdmfWriter heart_series(run.file("heart.xdmf"), h.problem.mesh, true);
-  TetMesh ep_mesh = model.ep;
-  io::XdmfWriter vm_series(run.file("vm.xdmf"), ep_mesh, true);
-  auto write_frames = [&](double t, bool heart_frame, bool vm_frame) {
-    const Eigen::Matrix3Xd x = solid.current_points();
-    if (heart_frame)
-      heart_series.write_frame(t, {{"displacement_mm", x - h.problem.mesh.points}}, {}, &x);
+  io::XdmfWriter vm_series(run.file("vm.xdmf"), model.ep, true);
+  auto write_frames = [&](double t, const Eigen::Matrix3Xd& x, bool heart_frame, bool vm_frame) {
+    const Eigen::Matrix3Xd u = x - h.problem.mesh.points;
+    if (heart_frame) heart_series.write_frame(t, {{"displacement_mm", u}}, {}, &x);
     if (vm_frame) {
-      const Eigen::Matrix3Xd u = x - h.problem.mesh.points;
       const Eigen::Matrix3Xd y = model.ep.points + mapping.displacement_at_ep(u);
       vm_series.write_frame(t,
                             {{"vm_mV", ep.potential_mV().transpose()},
@@ -263,15 +257,14 @@ void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, bool with_t
   if (with_torso) {
     RunFolder::Stage stage(run, "torso_setup");
     torso = std::make_unique<DynamicTorso>(model, cfg, heart, mapping, run);
-    torso->set_partial_file(run.file("leads.csv"));
   }
   const double ecg_every = cfg.get_double("beat.output_every_ms");
-  auto record_ecg = [&](double t) {
-    if (torso) torso->record(t, solid.current_points() - h.problem.mesh.points, ep.potential_mV());
+  auto record_ecg = [&](double t, const Eigen::Matrix3Xd& x) {
+    if (torso) torso->record(t, x - h.problem.mesh.points, ep.potential_mV());
   };
   std::vector<mechanics::HemodynamicSample> samples{beat.sample()};
-  write_frames(0, true, true);
-  record_ecg(0);
+  write_frames(0, x_start, true, true);
+  record_ecg(0, x_start);
   const double duration = cfg.get_double("beat.duration_ms");
   const double heart_every = cfg.get_double("mech.output_every_ms"),
                vm_every = cfg.get_double("beat.vm_every_ms");
@@ -303,10 +296,10 @@ void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, bool with_t
     auto due = [&](double every) {
       return std::fmod(t + 1e-6, every) < settings.dt_ms - 1e-9 || k + 1 == steps;
     };
-    write_frames(t, due(heart_every), due(vm_every));
+    write_frames(t, x, due(heart_every), due(vm_every));
     if (due(ecg_every)) {
       try {
-        record_ecg(t);
+        record_ecg(t, x);
       } catch (const Error& e) {
         failure = std::string("the moving conductor failed: ") + e.what();
         break;

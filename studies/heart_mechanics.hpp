@@ -3,6 +3,7 @@
 #include "mechanics/cavity_coupling.hpp"
 #include "mechanics/solid_problem.hpp"
 
+#include <array>
 #include <vector>
 
 namespace beatfield {
@@ -24,5 +25,9 @@ struct HeartSolid {
   IndexMatrix epicardium; // 6-node triangles of the solid facing the sac (solid node ids)
 };
 HeartSolid heart_solid(const data::HeartModel& model);
+
+// Diastatic pressures (mmHg) of the solid's pressure surfaces in their order (LV, RV, LA, RA):
+// the reference study's reload targets for the ventricles, 5 mmHg in the atria.
+inline constexpr std::array<double, 4> kDiastaticPressures_mmHg = {7.3, 6.5, 5.0, 5.0};
 
 } // namespace beatfield

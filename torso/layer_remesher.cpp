@@ -117,6 +117,9 @@ LayerRemesher::LayerRemesher(const TetMesh& reference, int layer_label,
         l = static_cast<int>(boundary_nodes_.size()), boundary_nodes_.push_back(boundary[f][k]);
       boundary_(k, static_cast<int>(f)) = l;
     }
+  for (int f = 0; f < boundary_.cols(); ++f)
+    boundary_keys_.push_back(sorted_key(boundary_(0, f), boundary_(1, f), boundary_(2, f)));
+  std::sort(boundary_keys_.begin(), boundary_keys_.end());
 }
 
 TetMesh LayerRemesher::remesh(const Eigen::Matrix3Xd& points, LayerRemeshReport* report) const {
@@ -143,18 +146,15 @@ TetMesh LayerRemesher::remesh(const Eigen::Matrix3Xd& points, LayerRemeshReport*
   if (layer.num_points() < n || layer.points.leftCols(n) != surface.points)
     throw Error("layer remesh: TetGen moved or dropped points of the layer's surfaces");
   const LabelledFaces faces = extract_labelled_faces(layer);
-  std::vector<FaceKey> in_faces, out_faces;
-  for (int f = 0; f < boundary_.cols(); ++f)
-    in_faces.push_back(sorted_key(boundary_(0, f), boundary_(1, f), boundary_(2, f)));
+  std::vector<FaceKey> out_faces;
   for (int f = 0; f < faces.size(); ++f)
     out_faces.push_back(
         sorted_key(faces.triangles(0, f), faces.triangles(1, f), faces.triangles(2, f)));
-  std::sort(in_faces.begin(), in_faces.end());
   std::sort(out_faces.begin(), out_faces.end());
-  if (in_faces != out_faces)
+  if (out_faces != boundary_keys_)
     throw Error("layer remesh: the new layer's boundary is not the input triangulation (" +
-                std::to_string(out_faces.size()) + " faces for " + std::to_string(in_faces.size()) +
-                "): TetGen split a surface triangle");
+                std::to_string(out_faces.size()) + " faces for " +
+                std::to_string(boundary_keys_.size()) + "): TetGen split a surface triangle");
   LayerRemeshReport r;
   r.cells = layer.num_cells();
   r.steiner_points = layer.num_points() - n;

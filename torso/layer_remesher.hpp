@@ -3,6 +3,7 @@
 #include "torso/tetgen_mesher.hpp"
 
 #include <Eigen/Core>
+#include <array>
 #include <vector>
 
 namespace beatfield::torso {
@@ -52,9 +53,10 @@ private:
   int layer_label_;
   LayerRemeshOptions options_;
   std::vector<int> kept_nodes_, node_index_, kept_cells_;
-  IndexMatrix boundary_;            // layer boundary, reference node ids, oriented out of the layer
-  std::vector<int> boundary_nodes_; // surface point -> reference node
-  std::vector<int> hole_cells_;     // one non-layer cell per connected non-layer region
+  IndexMatrix boundary_; // layer boundary, surface point ids, oriented out of the layer
+  std::vector<std::array<int, 3>> boundary_keys_; // its triangles as sorted triples, sorted
+  std::vector<int> boundary_nodes_;               // surface point -> reference node
+  std::vector<int> hole_cells_; // one non-layer cell per connected non-layer region
 };
 
 } // namespace beatfield::torso
