@@ -592,6 +592,7 @@ LoadPathReport SolidSolver::solve_load_path(const std::function<void(double)>& s
 void SolidSolver::start_dynamics(const NewmarkOptions& options, const Eigen::VectorXd& velocity) {
   newmark_ = options;
   dynamic_ = true;
+  damping_state_.resize(0); // the damping of new options is built at the next step
   mass_ = consistent_mass_matrix(problem_.mesh, pattern_,
                                  [this](int c) { return cell_material_[c]->density_mg_per_mm3; });
   v_ = Eigen::VectorXd::Zero(num_dofs());
