@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -12,6 +13,8 @@ namespace beatfield::ecg {
 namespace {
 
 constexpr int kPanelHeight = 520;
+// Visible surface whose value is NaN (masked): drawn grey, without isolines.
+constexpr double kMasked = std::numeric_limits<double>::infinity();
 
 // Rasterises the surface seen along +y (front view, viewer at -y) or -y (back view) into a value
 // image with a depth buffer; NaN where no surface is visible.
@@ -53,7 +56,8 @@ cv::Mat raster(const SurfaceMesh& s, const Eigen::VectorXd& v, bool front, doubl
         const double d = b0 * q[0].z() + b1 * q[1].z() + b2 * q[2].z();
         if (d >= depth.at<double>(y, x)) continue;
         depth.at<double>(y, x) = d;
-        value.at<double>(y, x) = b0 * f[0] + b1 * f[1] + b2 * f[2];
+        const double f_xy = b0 * f[0] + b1 * f[1] + b2 * f[2];
+        value.at<double>(y, x) = std::isnan(f_xy) ? kMasked : f_xy;
       }
   }
   return value;
@@ -89,6 +93,7 @@ cv::Mat draw_bspm(const SurfaceMesh& body, const Eigen::VectorXd& v, double rang
       for (int x = 0; x < w; ++x) {
         const double f = value.at<double>(y, x);
         if (std::isfinite(f)) roi.at<cv::Vec3b>(y, x) = diverging(f / range);
+        if (f == kMasked) roi.at<cv::Vec3b>(y, x) = cv::Vec3b(200, 200, 200);
       }
     // Isolines: boundaries of the bands between consecutive levels.
     if (isoline_mV > 0) {

@@ -18,7 +18,8 @@ struct MapMarker {
 // Body-surface potential map: the front (seen from the patient's front, patient's left on the
 // right) and the back (seen from behind) of a closed body surface in LPS coordinates, values
 // interpolated over each triangle, a diverging colour map symmetric about 0 over +-range_mV,
-// isolines every `isoline_mV`, markers (electrodes) drawn and named. Returns the BGR image.
+// isolines every `isoline_mV`, NaN values (masked) grey, markers (electrodes) drawn and named.
+// Returns the BGR image.
 cv::Mat draw_bspm(const SurfaceMesh& body, const Eigen::VectorXd& values_mV, double range_mV,
                   double isoline_mV, const std::vector<MapMarker>& markers,
                   const std::string& title);

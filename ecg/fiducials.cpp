@@ -31,6 +31,19 @@ double median(std::vector<double> v) {
 
 } // namespace
 
+double tangent_end(const Eigen::VectorXd& x, double baseline_mV, int peak, int search_end) {
+  const int n = static_cast<int>(x.size());
+  const double amp = x(peak) - baseline_mV;
+  int steep = -1;
+  double slope = 0;
+  for (int k = peak + 1; k < std::min(n - 1, search_end); ++k) {
+    const double s = (x(k + 1) - x(k - 1)) / 2; // mV per sample
+    if (s * amp < 0 && std::abs(s) > std::abs(slope)) slope = s, steep = k;
+  }
+  if (steep < 0) return std::numeric_limits<double>::quiet_NaN();
+  return std::min<double>(n - 1, steep + (baseline_mV - x(steep)) / slope);
+}
+
 BeatFiducials find_fiducials(const EcgRecord& b, int r_index) {
   const int n = b.num_samples();
   const double fs = b.fs_hz, ms = 1000.0 / fs;
@@ -77,15 +90,7 @@ BeatFiducials find_fiducials(const EcgRecord& b, int r_index) {
       f.t_peak_ms.push_back(nan), f.t_end_ms.push_back(nan), f.qt_ms.push_back(nan);
       continue;
     }
-    // Steepest slope back toward the baseline after the peak.
-    int steep = -1;
-    double slope = 0;
-    for (int k = tp + 1; k < std::min(n - 1, t_hi + static_cast<int>(0.1 * fs)); ++k) {
-      const double s = (x(k + 1) - x(k - 1)) / 2; // mV per sample
-      if (s * amp < 0 && std::abs(s) > std::abs(slope)) slope = s, steep = k;
-    }
-    double t_end = nan;
-    if (steep >= 0) t_end = std::min<double>(n - 1, steep + (base - x(steep)) / slope);
+    const double t_end = tangent_end(x, base, tp, t_hi + static_cast<int>(0.1 * fs));
     f.t_amplitude_mV.push_back(amp);
     f.t_peak_ms.push_back(tp * ms);
     f.t_end_ms.push_back(t_end * ms);

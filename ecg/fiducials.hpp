@@ -17,6 +17,11 @@ struct BeatFiducials {
   std::vector<double> t_peak_ms, t_end_ms, qt_ms; // times from the beat start; QT from QRS onset
 };
 
+// End of a wave by the tangent method: where the tangent at the steepest slope back toward the
+// baseline after `peak` (searched up to sample search_end) meets the baseline; fractional sample
+// index, NaN when the signal never returns.
+double tangent_end(const Eigen::VectorXd& x, double baseline_mV, int peak, int search_end);
+
 // r_index < 0: the beat's QRS is located as the maximum of the spatial velocity.
 BeatFiducials find_fiducials(const EcgRecord& beat, int r_index = -1);
 

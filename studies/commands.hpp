@@ -13,5 +13,6 @@ void register_ep_command(CLI::App& app);
 void register_forward_command(CLI::App& app);
 void register_validate_command(CLI::App& app); // also `beatfield ecg`
 void register_mech_command(CLI::App& app);
+void register_study_command(CLI::App& app); // study static-vs-dynamic
 
 } // namespace beatfield

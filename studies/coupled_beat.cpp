@@ -7,6 +7,7 @@
 #include "ecg/ecg_csv.hpp"
 #include "ecg/leads.hpp"
 #include "studies/beat_outputs.hpp"
+#include "studies/conductor_motion.hpp"
 #include "studies/electromechanics.hpp"
 #include "studies/heart_mechanics.hpp"
 #include "studies/hemodynamics_report.hpp"
@@ -113,6 +114,7 @@ public:
                                           heart.atrial_calibration().sigma_across_S_per_m)),
         bspm_(run.file("bspm.xdmf"), forward_.body_surface().points,
               forward_.body_surface().triangles, forward_.body_surface().labels, false),
+        vm_frames_(run.file("vm_frames.xdmf"), model.ep, false),
         partial_leads_(run.file("leads.csv")) {
     leads_.fs_hz = 1000.0 / cfg.get_double("beat.output_every_ms");
     leads_.leads.assign(ecg::kTwelveLeads.begin(), ecg::kTwelveLeads.end());
@@ -120,21 +122,8 @@ public:
   }
   // One frame at the solid's displacement u (3 x solid nodes) and Vm on the EP nodes.
   void record(double t_ms, const Eigen::Matrix3Xd& u, const Eigen::VectorXd& vm) {
-    Eigen::Matrix3Xd U = Eigen::Matrix3Xd::Zero(3, model_.conductor.num_points());
-    const Eigen::Matrix3Xd at_ep = mapping_.displacement_at_ep(u);
-    // Fibre and sheet pushed forward with F at the myocardium's nodes (the sheet is made
-    // orthogonal to the fibre where the conductivity tensors are built).
-    const std::vector<Eigen::Matrix3d> F = mapping_.deformation_gradients(u);
-    FieldMap frame{{"fibre", model_.conductor.point_data.at("fibre")},
-                   {"sheet", model_.conductor.point_data.at("sheet")}};
-    for (size_t i = 0; i < model_.ep_to_conductor.size(); ++i) {
-      const int c = model_.ep_to_conductor[i];
-      U.col(c) = at_ep.col(static_cast<Eigen::Index>(i));
-      for (auto& [name, field] : frame)
-        field.col(c) =
-            (F[i] * model_.ep.point_data.at(name).col(static_cast<Eigen::Index>(i))).normalized();
-    }
-    forward_.move(U, &frame);
+    const ConductorMotion m = conductor_motion(model_, mapping_, u);
+    forward_.move(m.displacement_mm, &m.fibre_frame);
     const MovingTorsoForward::Cost& c = forward_.last_cost();
     remesh_s_ += c.remesh_s, setup_s_ += c.move_s + c.setup_s;
     const TorsoForward::Frame f = forward_.solve(vm);
@@ -142,6 +131,7 @@ public:
     leads_.mV.conservativeResize(k + 1, 12);
     leads_.mV.row(k) = ecg::twelve_leads(f.electrodes_mV).transpose();
     bspm_.write_frame(t_ms, {{"phi_mV", f.bspm_mV.transpose()}});
+    vm_frames_.write_frame(t_ms, {{"vm_mV", vm.transpose()}});
     frames_.conservativeResize(f.bspm_mV.size(), k + 1);
     frames_.col(k) = f.bspm_mV;
     if (k % 10 == 0) ecg::write_ecg_csv(partial_leads_, leads_); // kept if the run stops
@@ -163,6 +153,8 @@ private:
   const ElectromechanicalMapping& mapping_;
   MovingTorsoForward forward_;
   io::XdmfWriter bspm_;
+  io::XdmfWriter
+      vm_frames_; // Vm at every ECG frame on the reference EP mesh: static variants' input
   ecg::EcgRecord leads_;
   Eigen::MatrixXd frames_;
   std::filesystem::path partial_leads_;

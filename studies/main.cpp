@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   beatfield::register_ep_command(app);
   beatfield::register_forward_command(app);
   beatfield::register_mech_command(app);
+  beatfield::register_study_command(app);
   beatfield::register_validate_command(app);
   beatfield::register_bench_command(app);
   try {

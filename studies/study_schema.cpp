@@ -112,6 +112,10 @@ const Schema& study_schema() {
                          "contact)"));
     s.add(number_setting("mech.output_every_ms", 5.0, "ms", 0.01, 1e5,
                          "interval of the deforming-heart frames"));
+    for (const char* v : {"enddiastatic", "enddiastolic", "endsystolic"})
+      s.add(number_setting(std::string("study.") + v + "_ms", -1.0, "ms", -1, 1e5,
+                           std::string("study static-vs-dynamic: time of the ") + v +
+                               " frame (-1: from the dynamic beat's LV volume curve)"));
     s.add(number_setting("forward.monodomain_along_S_per_m", 0.1334, "S/m", 1e-6, 100,
                          "forward --model: myocardial monodomain conductivity along fibres (the "
                          "Niederer et al. 2011 harmonic mean); sigma_i and sigma_e follow from the "

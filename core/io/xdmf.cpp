@@ -172,39 +172,80 @@ Eigen::MatrixXd read_item(const std::filesystem::path& xdmf, const pugi::xml_nod
 
 } // namespace
 
-XdmfSeries read_xdmf(const std::filesystem::path& xdmf) {
+struct XdmfReader::Frames {
   pugi::xml_document doc;
-  const auto ok = doc.load_file(xdmf.c_str());
+  std::vector<pugi::xml_node> grids;
+};
+
+XdmfReader::XdmfReader(const std::filesystem::path& xdmf)
+    : xdmf_(xdmf), frames_(std::make_unique<Frames>()) {
+  const auto ok = frames_->doc.load_file(xdmf.c_str());
   if (!ok) throw FileError(xdmf, std::string("not valid XML: ") + ok.description());
-  auto collection = doc.child("Xdmf").child("Domain").child("Grid");
+  auto collection = frames_->doc.child("Xdmf").child("Domain").child("Grid");
   if (!collection) throw FileError(xdmf, "no <Xdmf><Domain><Grid>");
-  XdmfSeries s;
-  bool first = true;
   for (auto grid : collection.children("Grid")) {
-    if (first) {
-      const Eigen::MatrixXd topo = read_item(xdmf, grid.child("Topology").child("DataItem"));
-      s.cells = topo.cast<int>();
-      first = false;
-    }
-    s.times.push_back(grid.child("Time").attribute("Value").as_double());
-    s.geometry.push_back(read_item(xdmf, grid.child("Geometry").child("DataItem")));
-    if (s.geometry.back().rows() != 3) throw FileError(xdmf, "geometry must be XYZ");
+    frames_->grids.push_back(grid);
+    times_.push_back(grid.child("Time").attribute("Value").as_double());
+  }
+  if (times_.empty()) throw FileError(xdmf, "contains no frames");
+}
+
+XdmfReader::~XdmfReader() = default;
+
+const pugi::xml_node& XdmfReader::grid(int frame) const {
+  if (frame < 0 || frame >= frames())
+    throw FileError(xdmf_, "has no frame " + std::to_string(frame) + " (" +
+                               std::to_string(frames()) + " frames)");
+  return frames_->grids[static_cast<size_t>(frame)];
+}
+
+IndexMatrix XdmfReader::cells() const {
+  return read_item(xdmf_, grid(0).child("Topology").child("DataItem")).cast<int>();
+}
+
+Eigen::Matrix3Xd XdmfReader::geometry(int frame) const {
+  Eigen::MatrixXd g = read_item(xdmf_, grid(frame).child("Geometry").child("DataItem"));
+  if (g.rows() != 3) throw FileError(xdmf_, "geometry must be XYZ");
+  return g;
+}
+
+std::vector<XdmfReader::Attribute> XdmfReader::attributes(int frame) const {
+  std::vector<Attribute> out;
+  for (auto a : grid(frame).children("Attribute"))
+    out.push_back({a.attribute("Name").as_string(),
+                   std::string(a.attribute("Center").as_string()) == "Cell"});
+  return out;
+}
+
+Eigen::MatrixXd XdmfReader::field(int frame, const std::string& name, bool on_cells) const {
+  for (auto a : grid(frame).children("Attribute"))
+    if (a.attribute("Name").as_string() == name &&
+        (std::string(a.attribute("Center").as_string()) == "Cell") == on_cells)
+      return read_item(xdmf_, a.child("DataItem"));
+  throw FileError(xdmf_, "frame " + std::to_string(frame) + " has no " +
+                             (on_cells ? "cell" : "point") + " field '" + name + "'");
+}
+
+XdmfSeries read_xdmf(const std::filesystem::path& xdmf) {
+  const XdmfReader reader(xdmf);
+  XdmfSeries s;
+  s.cells = reader.cells();
+  s.times = reader.times();
+  for (int k = 0; k < reader.frames(); ++k) {
+    s.geometry.push_back(reader.geometry(k));
     FieldMap point, cell;
-    for (auto a : grid.children("Attribute")) {
-      const std::string name = a.attribute("Name").as_string(),
-                        center = a.attribute("Center").as_string();
-      Eigen::MatrixXd f = read_item(xdmf, a.child("DataItem"));
-      if (name == "label" && center == "Cell") {
+    for (const auto& a : reader.attributes(k)) {
+      Eigen::MatrixXd f = reader.field(k, a.name, a.on_cells);
+      if (a.name == "label" && a.on_cells) {
         if (s.labels.empty())
           for (int c = 0; c < f.cols(); ++c) s.labels.push_back(static_cast<int>(f(0, c)));
       } else {
-        (center == "Cell" ? cell : point)[name] = std::move(f);
+        (a.on_cells ? cell : point)[a.name] = std::move(f);
       }
     }
     s.point_fields.push_back(std::move(point));
     s.cell_fields.push_back(std::move(cell));
   }
-  if (first) throw FileError(xdmf, "contains no frames");
   return s;
 }
 

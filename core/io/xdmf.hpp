@@ -4,8 +4,13 @@
 #include <Eigen/Core>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
+
+namespace pugi {
+class xml_node;
+}
 
 namespace beatfield::io {
 
@@ -39,7 +44,32 @@ private:
   int frames_ = 0;
 };
 
-// A series read back (for round trips, and for bring-your-own-Vm input).
+// A series read one frame at a time (a beat's Vm at the ECG rate need not fit in memory).
+class XdmfReader {
+public:
+  explicit XdmfReader(const std::filesystem::path& xdmf);
+  ~XdmfReader();
+  int frames() const { return static_cast<int>(times_.size()); }
+  const std::vector<double>& times() const { return times_; }
+  IndexMatrix cells() const;
+  Eigen::Matrix3Xd geometry(int frame) const;
+  struct Attribute {
+    std::string name;
+    bool on_cells;
+  };
+  std::vector<Attribute> attributes(int frame) const;
+  // components x entities; FileError naming the file, frame and field when it is missing.
+  Eigen::MatrixXd field(int frame, const std::string& name, bool on_cells = false) const;
+
+private:
+  struct Frames;
+  const pugi::xml_node& grid(int frame) const;
+  std::filesystem::path xdmf_;
+  std::unique_ptr<Frames> frames_;
+  std::vector<double> times_;
+};
+
+// A whole series read back (for round trips, and for bring-your-own-Vm input).
 struct XdmfSeries {
   IndexMatrix cells;
   std::vector<int> labels;
