@@ -116,6 +116,13 @@ public:
               forward_.body_surface().triangles, forward_.body_surface().labels, false),
         vm_frames_(run.file("vm_frames.xdmf"), model.ep, false),
         partial_leads_(run.file("leads.csv")) {
+    // Recorded so that static variants of this run use the same conductor.
+    run.set_metrics(
+        {{"forward_sigma_m_ventricles_along_S_per_m", heart.calibration().sigma_along_S_per_m},
+         {"forward_sigma_m_ventricles_across_S_per_m", heart.calibration().sigma_across_S_per_m},
+         {"forward_sigma_m_atria_along_S_per_m", heart.atrial_calibration().sigma_along_S_per_m},
+         {"forward_sigma_m_atria_across_S_per_m",
+          heart.atrial_calibration().sigma_across_S_per_m}});
     leads_.fs_hz = 1000.0 / cfg.get_double("beat.output_every_ms");
     leads_.leads.assign(ecg::kTwelveLeads.begin(), ecg::kTwelveLeads.end());
     leads_.source = "beatfield beat (dynamic: contracting heart, layer remeshed per frame)";

@@ -12,7 +12,6 @@
 #include "studies/line_chart.hpp"
 #include "studies/model_cache.hpp"
 #include "studies/static_variants.hpp"
-#include "studies/whole_heart_ep.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -251,15 +250,22 @@ void run_static_vs_dynamic(const Config& cfg, RunFolder& run, bool quiet,
     RunFolder::Stage stage(run, "model");
     model = cached_model(cfg, quiet);
   }
-  const WholeHeartEp heart(model, cfg); // the calibrated conductivities of the dynamic run
   const HeartSolid solid = heart_solid(model);
   const ElectromechanicalMapping mapping(model.ep, solid.problem.mesh, Eigen::Matrix3Xd(3, 0), 0);
-  MovingTorsoForward forward(
-      model, cfg,
-      bidomain_from_monodomain(heart.calibration().sigma_along_S_per_m,
-                               heart.calibration().sigma_across_S_per_m),
-      bidomain_from_monodomain(heart.atrial_calibration().sigma_along_S_per_m,
-                               heart.atrial_calibration().sigma_across_S_per_m));
+  // The dynamic run's calibrated monodomain conductivities, so the static conductors are its own.
+  const std::filesystem::path metrics_file = dyn / "metrics.json";
+  std::ifstream metrics_in(metrics_file);
+  if (!metrics_in) throw FileError(metrics_file, "cannot be read");
+  const nlohmann::json m = nlohmann::json::parse(metrics_in, nullptr, false);
+  auto sigma = [&](const std::string& part) {
+    const std::string along = "forward_sigma_m_" + part + "_along_S_per_m",
+                      across = "forward_sigma_m_" + part + "_across_S_per_m";
+    if (!m.is_object() || !m.contains(along) || !m.contains(across))
+      throw FileError(metrics_file,
+                      "has no " + along + " and " + across + " (not a run of `beat --dynamic`?)");
+    return bidomain_from_monodomain(m[along].get<double>(), m[across].get<double>());
+  };
+  MovingTorsoForward forward(model, cfg, sigma("ventricles"), sigma("atria"));
 
   const io::XdmfReader heart_frames(dyn / "heart.xdmf"), vm(dyn / "vm_frames.xdmf"),
       bspm(dyn / "bspm.xdmf");

@@ -6,13 +6,18 @@
 // must reproduce the dynamic leads at its own frame time and differ from them elsewhere.
 #include "core/error.hpp"
 #include "core/io/xdmf.hpp"
+#include "core/run_folder.hpp"
+#include "ecg/ecg_csv.hpp"
 #include "ecg/leads.hpp"
 #include "studies/heart_mechanics.hpp"
 #include "studies/static_variants.hpp"
+#include "studies/static_vs_dynamic.hpp"
 #include "studies/study_schema.hpp"
 #include "test_helpers.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <gtest/gtest.h>
 
 namespace beatfield {
@@ -119,6 +124,163 @@ TEST(StaticVariants, EachVariantReproducesTheDynamicLeadsAtItsOwnFrame) {
       if (k != f) EXPECT_GT(diff, 1e-3 * scale);
     }
   }
+}
+
+} // namespace
+} // namespace beatfield
+
+namespace beatfield {
+namespace {
+
+// 0 below 0, 1 above w, smooth (C1) in between.
+double smoothstep(double x, double w) {
+  const double s = std::clamp(x / w, 0.0, 1.0);
+  return s * s * (3 - 2 * s);
+}
+
+// A synthetic dynamic run folder as `beat --dynamic` writes it, 0-520 ms every 2 ms: atria
+// activated from their top at 2 mm/ms (APD 25 ms), ventricles from 120 ms apex to base and endo
+// to epi (APD 300 ms shortening toward the base), all at rest again before the PR segment ends so
+// every configuration's baseline is 0. The heart keeps its reference geometry until 150 ms,
+// contracts by 1.5% until 240 ms and by 3% with a shear after, so the end-diastatic and
+// end-diastolic frames (0 and 140 ms) are the dynamic geometry of the P wave and the end-systolic
+// one (340 ms) that of the whole T wave.
+void write_synthetic_dynamic_run(const std::filesystem::path& dir, const data::HeartModel& model,
+                                 const Config& cfg) {
+  const HeartSolid solid = heart_solid(model);
+  const ElectromechanicalMapping mapping(model.ep, solid.problem.mesh, Eigen::Matrix3Xd(3, 0), 0);
+  const TetMesh& mesh = solid.problem.mesh;
+  const Eigen::Vector3d centre = mesh.points.rowwise().mean();
+  auto displacement = [&](double t) {
+    const double s = t < 150 ? 0 : t < 240 ? 0.5 : 1;
+    Eigen::Matrix3Xd u(3, mesh.num_points());
+    for (int i = 0; i < mesh.num_points(); ++i) {
+      const Eigen::Vector3d r = mesh.points.col(i) - centre;
+      u.col(i) = s * (-0.03 * r + Eigen::Vector3d(0.01 * r.z(), 0, 0));
+    }
+    return u;
+  };
+  const TetMesh& ep = model.ep;
+  const Eigen::RowVectorXd& chamber = ep.point_data.at("chamber").row(0);
+  const Eigen::RowVectorXd& ab = ep.point_data.at("apicobasal").row(0);
+  const Eigen::RowVectorXd& tm = ep.point_data.at("transmural").row(0);
+  int top = -1;
+  for (int i = 0; i < ep.num_points(); ++i)
+    if (chamber[i] >= 3 && (top < 0 || ep.points(2, i) > ep.points(2, top))) top = i;
+  auto vm_at = [&](double t) {
+    Eigen::VectorXd vm(ep.num_points());
+    for (int i = 0; i < vm.size(); ++i) {
+      const bool atrial = chamber[i] >= 3;
+      const double tau = atrial ? 5 + (ep.points.col(i) - ep.points.col(top)).norm() / 2
+                                : 120 + 50 * ab[i] + 15 * tm[i];
+      const double apd = atrial ? 25 : 300 - 40 * ab[i];
+      vm[i] = -85 + 110 * smoothstep(t - tau, 2) * (1 - smoothstep(t - tau - apd, atrial ? 4 : 10));
+    }
+    return vm;
+  };
+
+  MovingTorsoForward forward(model, cfg, bidomain_from_monodomain(0.5, 0.3),
+                             bidomain_from_monodomain(0.6, 0.3));
+  const SurfaceMesh& body = forward.body_surface();
+  io::XdmfWriter heart(dir / "heart.xdmf", mesh, true),
+      vm_frames(dir / "vm_frames.xdmf", ep, false),
+      bspm(dir / "bspm.xdmf", body.points, body.triangles, body.labels, false);
+  ecg::EcgRecord leads;
+  leads.fs_hz = 500;
+  leads.leads.assign(ecg::kTwelveLeads.begin(), ecg::kTwelveLeads.end());
+  leads.mV.resize(261, 12);
+  std::ofstream curve(dir / "circulation.csv");
+  curve << "t_ms,v_lv_ml,phase\n";
+  double moved_to = -1;
+  for (int k = 0; k < 261; ++k) {
+    const double t = 2.0 * k;
+    const Eigen::Matrix3Xd u = displacement(t);
+    const double s = t < 150 ? 0 : t < 240 ? 0.5 : 1;
+    if (s != moved_to) {
+      const ConductorMotion m = conductor_motion(model, mapping, u);
+      forward.move(m.displacement_mm, &m.fibre_frame);
+      moved_to = s;
+    }
+    const Eigen::VectorXd vm = vm_at(t);
+    const TorsoForward::Frame f = forward.solve(vm);
+    leads.mV.row(k) = ecg::twelve_leads(f.electrodes_mV).transpose();
+    bspm.write_frame(t, {{"phi_mV", f.bspm_mV.transpose()}});
+    vm_frames.write_frame(t, {{"vm_mV", vm.transpose()}});
+    if (k % 5 == 0) {
+      const Eigen::Matrix3Xd x = mesh.points + u;
+      heart.write_frame(t, {{"displacement_mm", u}}, {}, &x);
+    }
+    const double v = t <= 140   ? 120 + 10 * t / 140
+                     : t < 160  ? 130
+                     : t <= 340 ? 130 - 70 * (t - 160) / 180
+                     : t < 400  ? 60
+                                : 60 + (t - 400) / 2;
+    const char* phase = t < 130   ? "atrial_contraction"
+                        : t < 160 ? "isovolumic_contraction"
+                        : t < 340 ? "ejection"
+                        : t < 400 ? "isovolumic_relaxation"
+                                  : "filling";
+    curve << t << ',' << v << ',' << phase << '\n';
+  }
+  ecg::write_ecg_csv(dir / "leads.csv", leads);
+  test::write_text(dir / "metrics.json", "{\"forward_sigma_m_ventricles_along_S_per_m\": 0.5, "
+                                         "\"forward_sigma_m_ventricles_across_S_per_m\": 0.3, "
+                                         "\"forward_sigma_m_atria_along_S_per_m\": 0.6, "
+                                         "\"forward_sigma_m_atria_across_S_per_m\": 0.3}");
+}
+
+TEST(StaticVsDynamic, StudyOnASyntheticDynamicRunComparesEachWaveWithItsOwnGeometry) {
+  const data::HeartModel& model = test::coarse_model();
+  const auto dir = test::temp_dir("static_vs_dynamic");
+  const Config cfg = Config::resolve(
+      study_schema(), "",
+      {"model.preset=coarse", std::string("model.cache_dir=") + BEATFIELD_TEST_CACHE});
+  std::filesystem::create_directories(dir / "dynamic");
+  write_synthetic_dynamic_run(dir / "dynamic", model, cfg);
+  {
+    RunFolder run("study-static-vs-dynamic", dir / "study", {});
+    run_static_vs_dynamic(cfg, run, true, dir / "dynamic");
+    run.finish("completed");
+  }
+  const auto out = dir / "study";
+  for (const char* f :
+       {"static_vs_dynamic.md", "wave_amplitudes.csv", "wave_ends.csv", "rms_difference.csv",
+        "overlay_p.png", "overlay_qrs.png", "overlay_t.png", "wave_amplitudes.png",
+        "bspm_t_amplitude_dynamic.png", "bspm_t_difference_enddiastatic.png",
+        "bspm_t_difference_endsystolic.png", "leads_enddiastolic.csv", "ecg_static_vs_dynamic.png"})
+    EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  const nlohmann::json m = nlohmann::json::parse(test::read_text(out / "metrics.json"));
+  EXPECT_DOUBLE_EQ(m["frame_enddiastatic_ms"].get<double>(), 0);
+  EXPECT_DOUBLE_EQ(m["frame_enddiastolic_ms"].get<double>(), 140);
+  EXPECT_DOUBLE_EQ(m["frame_endsystolic_ms"].get<double>(), 340);
+  // mV: the dynamic leads went through leads.csv with 9 significant digits.
+  auto csv = [](double mv) { return 2e-9 * std::max(1.0, std::abs(mv)); };
+  double t_change = 0;
+  for (const std::string& lead : ecg::kTwelveLeads) {
+    for (const char* w : {"p", "qrs", "t"})
+      for (const char* v : {"dynamic", "enddiastatic", "enddiastolic", "endsystolic"})
+        ASSERT_TRUE(m.contains(std::string(w) + "_amp_" + lead + "_" + v + "_mv"))
+            << w << ' ' << lead << ' ' << v;
+    const double t_dyn = m["t_amp_" + lead + "_dynamic_mv"].get<double>();
+    const double t_es = m["t_amp_" + lead + "_endsystolic_mv"].get<double>();
+    // The end-systolic geometry is the dynamic one for the whole T wave, the end-diastatic one
+    // for the whole P wave: equal up to the 9 decimals (mV) of the dynamic run's leads.csv.
+    EXPECT_NEAR(t_es, t_dyn, csv(t_dyn)) << lead;
+    EXPECT_NEAR(m["t_amp_" + lead + "_endsystolic_pct"].get<double>(), 0,
+                100 * csv(t_dyn) / std::abs(t_dyn))
+        << lead;
+    const double p_dyn = m["p_amp_" + lead + "_dynamic_mv"].get<double>();
+    EXPECT_NEAR(m["p_amp_" + lead + "_enddiastatic_mv"].get<double>(), p_dyn, csv(p_dyn));
+    EXPECT_NEAR(m["p_amp_" + lead + "_enddiastolic_mv"].get<double>(), p_dyn, csv(p_dyn));
+    if (m["t_end_" + lead + "_dynamic_ms"].is_number())
+      EXPECT_NEAR(m["t_end_" + lead + "_endsystolic_ms"].get<double>(),
+                  m["t_end_" + lead + "_dynamic_ms"].get<double>(), 1e-4);
+    EXPECT_NEAR(m["rms_t_" + lead + "_endsystolic_mv"].get<double>(), 0, csv(t_dyn));
+    t_change = std::max(t_change, std::abs(m["t_amp_" + lead + "_enddiastatic_pct"].get<double>()));
+  }
+  // The T wave on the uncontracted heart differs from the one on the contracted heart.
+  std::printf("largest T-amplitude change of the end-diastatic geometry: %.2f%%\n", t_change);
+  EXPECT_GT(t_change, 1.0);
 }
 
 } // namespace
