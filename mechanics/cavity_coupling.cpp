@@ -32,7 +32,7 @@ std::vector<double> CavityCirculationCoupling::fe_volumes() const {
 
 void CavityCirculationCoupling::restore(const Snapshot& s) {
   solid_.restore(s.solid);
-  y_ = s.y, p_ = s.p, compliance_ = s.compliance, t_ = s.t_ms;
+  y_ = s.y, p_ = s.p, t_ = s.t_ms;
   load_solid(p_);
 }
 
@@ -69,85 +69,49 @@ void CavityCirculationCoupling::load_solid(const std::vector<double>& fe_p) {
     solid_.set_pressure(chambers_[k].pressure_surface, fe_p[k] * kKpaPerMmHg);
 }
 
-CavityCirculationCoupling::StepReport CavityCirculationCoupling::step(double dt, double tol,
-                                                                      int max_iterations) {
+CavityCirculationCoupling::StepReport CavityCirculationCoupling::step(double dt,
+                                                                      double tolerance_mL) {
   const int m = static_cast<int>(chambers_.size());
-  const SolidSolver::DynamicState start = solid_.dynamic_state();
   StepReport rep;
-  // R(P) = V_FE(P) - V_0D(P), each evaluation one Newmark step from the step's start, Newton
-  // starting from the previous evaluation's end state.
-  Eigen::VectorXd last_end;
-  auto residual = [&](const std::vector<double>& p, std::vector<double>& y_end,
-                      Eigen::VectorXd& r) {
-    solid_.restore(start);
-    load_solid(p);
-    NewtonReport nr = solid_.advance(dt, last_end.size() ? &last_end : nullptr);
-    if (!nr.converged && last_end.size()) { // the warm start can be worse than the step's start
-      solid_.restore(start);
-      nr = solid_.advance(dt);
-    }
-    if (!nr.converged) {
-      rep.failure = "solid step: " + nr.failure;
-      return false;
-    }
-    last_end = solid_.dynamic_state().state;
-    y_end = advance_0d(dt, p);
-    const std::vector<double> v = fe_volumes();
-    r.resize(m);
-    for (int k = 0; k < m; ++k) r[k] = v[k] - y_end[chambers_[k].chamber];
-    return true;
-  };
-  std::vector<double> p = p_, y_end;
-  Eigen::VectorXd r, r_trial;
-  auto fail = [&] { // back to the step's start
-    solid_.restore(start);
-    load_solid(p_);
-    return rep;
-  };
-  if (!residual(p, y_end, r)) return fail();
-  if (compliance_.empty()) { // first step: finite-difference cavity compliance
-    compliance_.assign(m, 0.0);
-    for (int k = 0; k < m; ++k) {
-      std::vector<double> q = p, y_q;
-      q[k] += 0.5; // mmHg
-      if (!residual(q, y_q, r_trial)) return fail();
-      const std::vector<double> v = fe_volumes();
-      residual(p, y_end, r); // back at p
-      compliance_[k] = std::max((v[k] - fe_volumes()[k]) / 0.5, 1e-6);
-    }
-  }
-  for (rep.iterations = 1; rep.iterations <= max_iterations; ++rep.iterations) {
-    rep.volume_mismatch_mL = r.cwiseAbs().maxCoeff();
-    if (rep.volume_mismatch_mL < tol) {
-      rep.converged = true;
-      break;
-    }
-    // dV_0D/dP by finite differences of the 0D step (cheap next to a solid step).
-    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, m);
+  VolumeCoupling c;
+  for (const FeChamber& ch : chambers_)
+    c.surfaces.push_back(ch.pressure_surface), c.cavities.push_back(&ch.cavity);
+  c.tolerance_mm3 = 1e3 * tolerance_mL;
+  // The 0D volumes after the step at FE pressures p (kPa), dV/dp by finite differences of the 0D
+  // step (cheap next to an assembly).
+  c.target = [&](const Eigen::VectorXd& p_kPa, Eigen::VectorXd& v_mm3, Eigen::MatrixXd& dv_dp) {
+    std::vector<double> p(m);
+    for (int k = 0; k < m; ++k) p[k] = p_kPa[k] / kKpaPerMmHg;
+    const std::vector<double> y = advance_0d(dt, p);
+    v_mm3.resize(m), dv_dp.resize(m, m);
+    for (int i = 0; i < m; ++i) v_mm3[i] = 1e3 * y[chambers_[i].chamber];
+    constexpr double dp_mmHg = 1e-3;
     for (int k = 0; k < m; ++k) {
       std::vector<double> q = p;
-      q[k] += 1e-3;
+      q[k] += dp_mmHg;
       const std::vector<double> yq = advance_0d(dt, q);
       for (int i = 0; i < m; ++i)
-        J(i, k) = -(yq[chambers_[i].chamber] - y_end[chambers_[i].chamber]) / 1e-3;
-      J(k, k) += compliance_[k];
+        dv_dp(i, k) =
+            1e3 * (yq[chambers_[i].chamber] - y[chambers_[i].chamber]) / (dp_mmHg * kKpaPerMmHg);
     }
-    const Eigen::VectorXd dp = -J.partialPivLu().solve(r);
-    const std::vector<double> v_before = fe_volumes();
-    for (int k = 0; k < m; ++k) p[k] += dp[k];
-    if (!residual(p, y_end, r)) return fail();
-    // Secant update of each chamber's compliance from the FE volume change.
-    const std::vector<double> v_after = fe_volumes();
-    for (int k = 0; k < m; ++k)
-      if (std::abs(dp[k]) > 1e-6)
-        compliance_[k] = std::max((v_after[k] - v_before[k]) / dp[k], 1e-6);
+  };
+  Eigen::VectorXd p(m);
+  for (int k = 0; k < m; ++k) p[k] = p_[k] * kKpaPerMmHg;
+  const NewtonReport nr = solid_.advance_with_volumes(dt, c, p);
+  rep.iterations = nr.iterations;
+  if (!nr.converged) {
+    rep.failure = "solid step with the cavity pressures: " + nr.failure;
+    load_solid(p_);
+    return rep;
   }
-  if (!rep.converged) {
-    rep.failure = "cavity pressures did not converge (volume mismatch " +
-                  std::to_string(rep.volume_mismatch_mL) + " mL)";
-    return fail();
-  }
-  p_ = p, y_ = y_end, t_ += dt;
+  rep.converged = true;
+  for (int k = 0; k < m; ++k) p_[k] = p[k] / kKpaPerMmHg;
+  y_ = advance_0d(dt, p_);
+  const std::vector<double> v = fe_volumes();
+  for (int k = 0; k < m; ++k)
+    rep.volume_mismatch_mL =
+        std::max(rep.volume_mismatch_mL, std::abs(v[k] - y_[chambers_[k].chamber]));
+  t_ += dt;
   return rep;
 }
 

@@ -17,32 +17,31 @@ struct FeChamber {
 };
 
 // The dynamic solid's cavities coupled to the closed-loop circulation. Each step solves the FE
-// chambers' pressures P so that their cavity volumes after the Newmark step equal the 0D
-// volumes after the same step (the 0D integrated by CVODE with P held over the step): Newton on
-// R(P) = V_FE(P) - V_0D(P) with the Jacobian diag(C_FE) - dV_0D/dP, where the FE cavity
-// compliance C_FE comes from a finite difference at the first step and secant updates after,
-// and dV_0D/dP from finite differences of the 0D step. Chambers outside the FE model follow their
-// elastance. The 0D volumes of the FE chambers start at the FE volumes.
+// chambers' pressures P together with the displacement (SolidSolver::advance_with_volumes) so
+// that their cavity volumes after the Newmark step equal the 0D volumes after the same step (the
+// 0D integrated by CVODE with P held over the step; dV_0D/dP by finite differences of it).
+// Chambers outside the FE model follow their elastance. The 0D volumes of the FE chambers start
+// at the FE volumes.
 class CavityCirculationCoupling {
 public:
   CavityCirculationCoupling(SolidSolver& solid, std::vector<FeChamber> chambers,
                             ClosedLoopCirculation loop, double t0_ms = 0);
   struct StepReport {
     bool converged = false;
-    int iterations = 0;            // pressure Newton iterations (solid steps)
+    int iterations = 0;            // Newton iterations of the coupled step
     double volume_mismatch_mL = 0; // largest |V_FE - V_0D| at the end
     std::string failure;
   };
   // One step of dt; on failure the solid and the circulation are left at the step's start.
-  StepReport step(double dt_ms, double tolerance_mL = 1e-3, int max_iterations = 12);
+  StepReport step(double dt_ms, double tolerance_mL = 1e-3);
 
   // The whole coupled state (solid, circulation, pressures), to retry a sequence of steps.
   struct Snapshot {
     SolidSolver::DynamicState solid;
-    std::vector<double> y, p, compliance;
+    std::vector<double> y, p;
     double t_ms;
   };
-  Snapshot snapshot() const { return {solid_.dynamic_state(), y_, p_, compliance_, t_}; }
+  Snapshot snapshot() const { return {solid_.dynamic_state(), y_, p_, t_}; }
   void restore(const Snapshot& s);
 
   double time_ms() const { return t_; }
@@ -61,7 +60,7 @@ private:
   SolidSolver& solid_;
   std::vector<FeChamber> chambers_;
   ClosedLoopCirculation loop_;
-  std::vector<double> y_, p_, compliance_; // 0D state; FE pressures (mmHg); C_FE (mL/mmHg)
+  std::vector<double> y_, p_; // 0D state; FE pressures (mmHg)
   double t_ = 0;
 };
 

@@ -22,6 +22,10 @@ struct SolidSolver::Evaluation {
   Eigen::VectorXd residual;
   SparseMatrix tangent;
   double energy_uJ = 0;
+  // Volume-coupled Newton only: V_FE - V_target (mm^3), dV_FE/du and dR/dp per coupled surface
+  // (zero at fixed dofs), dV_target/dp (mm^3/kPa).
+  Eigen::VectorXd volume_residual;
+  Eigen::MatrixXd volume_gradient, load_per_pressure, target_jacobian;
 };
 
 SolidSolver::SolidSolver(SolidProblem problem, NewtonOptions options)
@@ -294,69 +298,134 @@ void SolidSolver::apply_dirichlet(SparseMatrix& K, Eigen::VectorXd& r) const {
     if (fixed_[i]) r[i] = 0;
 }
 
-NewtonReport
-SolidSolver::newton(const std::function<bool(const Eigen::VectorXd&, bool, Evaluation&)>& eval) {
+void SolidSolver::add_volume_terms(const Eigen::VectorXd& x, const Eigen::VectorXd& p,
+                                   const VolumeCoupling& c, Evaluation& e) const {
+  const int m = static_cast<int>(c.surfaces.size()), n = num_dofs();
+  const Eigen::Matrix3Xd xs = positions(x);
+  Eigen::VectorXd v_fe(m), v_target;
+  e.volume_gradient = Eigen::MatrixXd::Zero(n, m);
+  e.load_per_pressure = Eigen::MatrixXd::Zero(n, m);
+  for (int k = 0; k < m; ++k) {
+    Eigen::VectorXd dV;
+    v_fe[k] = cavity_volume_mm3(*c.cavities[k], xs, &dV);
+    for (int i = 0; i < problem_.mesh.num_points(); ++i)
+      e.volume_gradient.col(k).segment<3>(kSolidDofs * i) = dV.segment<3>(3 * i);
+    Eigen::VectorXd h = Eigen::VectorXd::Zero(n);
+    const int s = c.surfaces[k];
+    add_pressure_load(problem_.pressure_surfaces[s], surface_owner_[s], xs, 1.0, pattern_, h,
+                      nullptr);
+    e.load_per_pressure.col(k) = h;
+  }
+  for (int i = 0; i < n; ++i)
+    if (fixed_[i]) e.volume_gradient.row(i).setZero(), e.load_per_pressure.row(i).setZero();
+  c.target(p, v_target, e.target_jacobian);
+  e.volume_residual = v_fe - v_target;
+}
+
+NewtonReport SolidSolver::newton(const EvaluationFunction& eval, const VolumeCoupling* coupling,
+                                 Eigen::VectorXd* pressures_kPa) {
   NewtonReport rep;
   Eigen::VectorXd u = u_;
   impose_prescribed(u);
+  const int m = coupling ? static_cast<int>(coupling->surfaces.size()) : 0;
+  Eigen::VectorXd p = coupling ? *pressures_kPa : Eigen::VectorXd();
+  const std::vector<double> pressures_before = pressure_kPa_;
   Evaluation ev, trial;
-  auto evaluate_timed = [&](const Eigen::VectorXd& x, Evaluation& e) {
+  auto evaluate_timed = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& q, Evaluation& e) {
     const auto t0 = Clock::now();
+    for (int k = 0; k < m; ++k) pressure_kPa_[coupling->surfaces[k]] = q[k];
     const bool ok = eval(x, true, e);
     if (ok) apply_dirichlet(e.tangent, e.residual);
+    if (ok && coupling) add_volume_terms(x, q, *coupling, e);
     rep.assembly_seconds += seconds_since(t0);
     return ok;
   };
-  if (!evaluate_timed(u, ev)) {
-    rep.failure = "an element is inverted at the start of the solve";
+  auto failed = [&](const std::string& why) {
+    rep.failure = why;
+    pressure_kPa_ = pressures_before;
     return rep;
-  }
-  double r = ev.residual.norm();
-  const double tolerance = std::max(options_.absolute_tolerance, options_.relative_tolerance * r);
-  Eigen::VectorXd du;
+  };
+  if (!evaluate_timed(u, p, ev)) return failed("an element is inverted at the start of the solve");
+  const double tolerance =
+      std::max(options_.absolute_tolerance, options_.relative_tolerance * ev.residual.norm());
+  // Residual against tolerance (1 at convergence), the volume mismatch included when coupled.
+  auto merit = [&](const Evaluation& e) {
+    double r = e.residual.norm() / tolerance;
+    if (coupling)
+      r = std::max(r, e.volume_residual.cwiseAbs().maxCoeff() / coupling->tolerance_mm3);
+    return r;
+  };
+  // The Newton step with the current factorization (solve): K a = -R; coupled, also K B = -dR/dp,
+  // (D' B - dV_target/dp) dp = -(V_FE - V_target) - D' a and du = a + B dp.
+  auto direction = [&](const std::function<void(const Eigen::VectorXd&, Eigen::VectorXd&)>& solve,
+                       Eigen::VectorXd& du, Eigen::VectorXd& dp) {
+    solve(-ev.residual, du);
+    if (!coupling) return;
+    Eigen::MatrixXd B(du.size(), m);
+    for (int k = 0; k < m; ++k) {
+      Eigen::VectorXd b;
+      solve(-ev.load_per_pressure.col(k), b);
+      B.col(k) = b;
+    }
+    const Eigen::MatrixXd S = ev.volume_gradient.transpose() * B - ev.target_jacobian;
+    dp = S.partialPivLu().solve(-ev.volume_residual - ev.volume_gradient.transpose() * du);
+    du += B * dp;
+  };
+  double r = merit(ev);
+  Eigen::VectorXd du, dp;
   for (int it = 0;; ++it) {
     rep.iterations = it;
-    rep.residual_norm = r;
-    if (options_.verbose) std::fprintf(stderr, "  newton %d: |r| = %.3e mN\n", it, r);
-    if (r <= tolerance) {
+    rep.residual_norm = ev.residual.norm();
+    if (options_.verbose) {
+      std::fprintf(stderr, "  newton %d: |r| = %.3e mN", it, rep.residual_norm);
+      if (coupling)
+        std::fprintf(stderr, ", |V - V_target| = %.3e mm^3",
+                     ev.volume_residual.cwiseAbs().maxCoeff());
+      std::fprintf(stderr, "\n");
+    }
+    if (r <= 1) {
       rep.converged = true;
       u_ = u;
+      if (coupling) {
+        *pressures_kPa = p;
+        for (int k = 0; k < m; ++k) pressure_kPa_[coupling->surfaces[k]] = p[k];
+      }
       return rep;
     }
-    if (it == options_.max_iterations) {
-      rep.failure = "Newton did not converge in " + std::to_string(it) + " iterations (residual " +
-                    std::to_string(r) + " mN)";
-      return rep;
-    }
+    if (it == options_.max_iterations)
+      return failed("Newton did not converge in " + std::to_string(it) + " iterations (residual " +
+                    std::to_string(rep.residual_norm) + " mN)");
     if (options_.linear_solver == "block") {
       // The exact Newton step by GMRES on the full tangent, preconditioned by the block
       // factorization of this or an earlier tangent; refactorized when the iterations grow (the
       // factorization went stale) or do not converge.
       const auto t0 = Clock::now();
-      int krylov = -1;
+      int most = 0;
+      bool diverged = false;
+      auto gmres = [&](const Eigen::VectorXd& rhs, Eigen::VectorXd& x) {
+        const int k = preconditioned_solve(ev.tangent, rhs, x);
+        if (k < 0) diverged = true;
+        most = std::max(most, k), rep.krylov_iterations += std::max(k, 0);
+      };
       try {
         const bool fresh = !factorized_ || refactorize_ || !options_.reuse_factorization;
         if (fresh) {
           factorize(ev.tangent);
           ++rep.factorizations;
         }
-        krylov = preconditioned_solve(ev.tangent, -ev.residual, du);
-        if (krylov < 0 && !fresh) {
+        direction(gmres, du, dp);
+        if (diverged && !fresh) {
           factorize(ev.tangent);
           ++rep.factorizations;
-          krylov = preconditioned_solve(ev.tangent, -ev.residual, du);
+          diverged = false, most = 0;
+          direction(gmres, du, dp);
         }
       } catch (const Error& e) {
-        rep.failure = std::string("linear solve failed: ") + e.what();
-        return rep;
+        return failed(std::string("linear solve failed: ") + e.what());
       }
       rep.solve_seconds += seconds_since(t0);
-      if (krylov < 0) {
-        rep.failure = "GMRES did not converge with a fresh block factorization";
-        return rep;
-      }
-      rep.krylov_iterations += krylov;
-      refactorize_ = krylov > options_.max_krylov_iterations / 4;
+      if (diverged) return failed("GMRES did not converge with a fresh block factorization");
+      refactorize_ = most > options_.max_krylov_iterations / 4;
     } else {
       // A factorization from an earlier iteration (or step) is tried first; its step is kept only
       // if it contracts the residual enough, otherwise the current tangent is factorized.
@@ -367,19 +436,19 @@ SolidSolver::newton(const std::function<bool(const Eigen::VectorXd&, bool, Evalu
           factorize(ev.tangent);
           ++rep.factorizations;
         }
-        solve_factorized(-ev.residual, du);
+        direction([this](const Eigen::VectorXd& b, Eigen::VectorXd& x) { solve_factorized(b, x); },
+                  du, dp);
       } catch (const Error& e) {
-        rep.failure = std::string("linear solve failed: ") + e.what();
-        return rep;
+        return failed(std::string("linear solve failed: ") + e.what());
       }
       rep.solve_seconds += seconds_since(t0);
       if (stale) {
-        const Eigen::VectorXd trial_u = u + du;
-        if (evaluate_timed(trial_u, trial) &&
-            trial.residual.norm() < options_.reuse_contraction * r) {
-          u = trial_u;
+        const Eigen::VectorXd trial_u = u + du, trial_p = coupling ? Eigen::VectorXd(p + dp) : p;
+        if (evaluate_timed(trial_u, trial_p, trial) &&
+            merit(trial) < options_.reuse_contraction * r) {
+          u = trial_u, p = trial_p;
           std::swap(ev, trial);
-          r = ev.residual.norm();
+          r = merit(ev);
         } else {
           refactorize_ = true;
         }
@@ -387,26 +456,36 @@ SolidSolver::newton(const std::function<bool(const Eigen::VectorXd&, bool, Evalu
       }
       refactorize_ = false;
     }
-    // Backtracking on the residual norm; an inverting step always halves.
+    // Backtracking on the residual; an inverting step always halves. Coupled, the force residual
+    // may grow to the load change of the pressure step (it starts near zero, at the last step's
+    // equilibrium), the volume mismatch only by the usual factor.
+    const double force_scale =
+        coupling ? std::max({ev.residual.norm(), (ev.load_per_pressure * dp).norm(), tolerance})
+                 : 0.0;
+    auto acceptable = [&](const Evaluation& t) {
+      if (!coupling) return merit(t) < options_.max_residual_growth * r;
+      return t.residual.norm() < options_.max_residual_growth * force_scale &&
+             t.volume_residual.cwiseAbs().maxCoeff() <
+                 options_.max_residual_growth *
+                     std::max(ev.volume_residual.cwiseAbs().maxCoeff(), coupling->tolerance_mm3);
+    };
     bool accepted = false;
     double alpha = 1.0;
     for (int h = 0; h <= options_.line_search_halvings; ++h, alpha *= 0.5) {
-      const Eigen::VectorXd trial_u = u + alpha * du;
-      if (!evaluate_timed(trial_u, trial)) continue;
-      const double rt = trial.residual.norm();
-      if (rt < options_.max_residual_growth * r || h == options_.line_search_halvings) {
-        u = trial_u;
+      const Eigen::VectorXd trial_u = u + alpha * du,
+                            trial_p = coupling ? Eigen::VectorXd(p + alpha * dp) : p;
+      if (!evaluate_timed(trial_u, trial_p, trial)) continue;
+      if (acceptable(trial) || h == options_.line_search_halvings) {
+        u = trial_u, p = trial_p;
         std::swap(ev, trial);
-        r = rt;
+        r = merit(ev);
         accepted = true;
         break;
       }
     }
-    if (!accepted) {
-      rep.failure =
-          "every line-search step inverts an element (iteration " + std::to_string(it + 1) + ")";
-      return rep;
-    }
+    if (!accepted)
+      return failed("every line-search step inverts an element (iteration " +
+                    std::to_string(it + 1) + ")");
   }
 }
 
@@ -620,6 +699,19 @@ void SolidSolver::start_dynamics(const NewmarkOptions& options, const Eigen::Vec
 }
 
 NewtonReport SolidSolver::advance(double dt, const Eigen::VectorXd* guess) {
+  return newmark_step(dt, guess, nullptr, nullptr);
+}
+
+NewtonReport SolidSolver::advance_with_volumes(double dt, const VolumeCoupling& coupling,
+                                               Eigen::VectorXd& p_kPa) {
+  if (coupling.surfaces.size() != coupling.cavities.size() ||
+      p_kPa.size() != static_cast<Eigen::Index>(coupling.surfaces.size()))
+    throw Error("mechanics: a volume coupling needs one cavity and one pressure per surface");
+  return newmark_step(dt, nullptr, &coupling, &p_kPa);
+}
+
+NewtonReport SolidSolver::newmark_step(double dt, const Eigen::VectorXd* guess,
+                                       const VolumeCoupling* coupling, Eigen::VectorXd* p_kPa) {
   if (!dynamic_) throw Error("mechanics: advance called before start_dynamics");
   const NewmarkOptions& nm = newmark_;
   const double c0 = 1.0 / (nm.beta * dt * dt), c1 = nm.gamma / (nm.beta * dt);
@@ -654,7 +746,7 @@ NewtonReport SolidSolver::advance(double dt, const Eigen::VectorXd* guess) {
     return true;
   };
   if (guess) u_ = *guess;
-  const NewtonReport rep = newton(eval);
+  const NewtonReport rep = newton(eval, coupling, p_kPa);
   if (!rep.converged) {
     u_ = u_n;
     return rep;

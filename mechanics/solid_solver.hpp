@@ -1,6 +1,7 @@
 #pragma once
 #include "core/assembly.hpp"
 #include "core/linear_solver.hpp"
+#include "mechanics/cavity_volume.hpp"
 #include "mechanics/pericardial_contact.hpp"
 #include "mechanics/solid_problem.hpp"
 
@@ -51,6 +52,19 @@ struct LoadPathReport {
   int increments = 0, newton_iterations = 0, factorizations = 0, cuts = 0, krylov_iterations = 0;
   double assembly_seconds = 0, solve_seconds = 0;
   std::string failure;
+};
+
+// Cavity pressures as unknowns of a Newmark step, for a solid coupled to a circulation model: the
+// pressure of pressure surface surfaces[k] is such that the volume enclosed by cavities[k] equals
+// the circulation's volume at those pressures. Newton solves for displacement and pressures
+// together (the pressures border the tangent; their Schur complement is m x m).
+struct VolumeCoupling {
+  std::vector<int> surfaces;
+  std::vector<const CavitySurface*> cavities;
+  // The circulation's volumes after the step (mm^3) at pressures p (kPa) and dv/dp (mm^3/kPa).
+  std::function<void(const Eigen::VectorXd& p_kPa, Eigen::VectorXd& v_mm3, Eigen::MatrixXd& dv_dp)>
+      target;
+  double tolerance_mm3 = 1.0; // largest |V_FE - V_target| at convergence
 };
 
 // Newmark-beta with Rayleigh damping C = alpha_R M + beta_R K (K the tangent at the start of the
@@ -108,6 +122,11 @@ public:
   // loads) or else from the current displacement. The damping matrix is that of the step's
   // start, the same for every solve of the step.
   NewtonReport advance(double dt_ms, const Eigen::VectorXd* guess = nullptr);
+  // One Newmark step with the coupled surfaces' pressures unknown: p_kPa holds the initial guess
+  // and, when converged, the pressures found (then also set on the surfaces). On failure state
+  // and pressures are left as they were.
+  NewtonReport advance_with_volumes(double dt_ms, const VolumeCoupling& coupling,
+                                    Eigen::VectorXd& p_kPa);
   Eigen::VectorXd velocity() const; // 3 per node (mm/ms)
   // The dynamic state (displacement and pressure, velocity, acceleration), to retry a step.
   struct DynamicState {
@@ -137,7 +156,14 @@ private:
   bool evaluate(const Eigen::VectorXd& u, bool with_matrix, Evaluation& out) const;
   void apply_dirichlet(SparseMatrix& K, Eigen::VectorXd& r) const;
   void impose_prescribed(Eigen::VectorXd& u) const;
-  NewtonReport newton(const std::function<bool(const Eigen::VectorXd&, bool, Evaluation&)>& eval);
+  using EvaluationFunction = std::function<bool(const Eigen::VectorXd&, bool, Evaluation&)>;
+  NewtonReport newton(const EvaluationFunction& eval, const VolumeCoupling* coupling = nullptr,
+                      Eigen::VectorXd* pressures_kPa = nullptr);
+  // The border of a volume-coupled Newton at state x and pressures p.
+  void add_volume_terms(const Eigen::VectorXd& x, const Eigen::VectorXd& p,
+                        const VolumeCoupling& coupling, Evaluation& e) const;
+  NewtonReport newmark_step(double dt, const Eigen::VectorXd* guess, const VolumeCoupling* coupling,
+                            Eigen::VectorXd* pressures_kPa);
 
   SolidProblem problem_;
   NewtonOptions options_;

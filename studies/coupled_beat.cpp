@@ -2,7 +2,6 @@
 
 #include "core/error.hpp"
 #include "core/io/xdmf.hpp"
-#include "core/progress.hpp"
 #include "data/model_labels.hpp"
 #include "ecg/ecg_csv.hpp"
 #include "ecg/leads.hpp"
@@ -270,13 +269,12 @@ void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, bool with_t
   const int steps = static_cast<int>(std::ceil(duration / settings.dt_ms - 1e-9));
   double ep_s = 0, tension_s = 0, mech_s = 0, esv = 1e300;
   double twist_apex = 0, twist_base = 0, avpd_lv = 0, avpd_rv = 0, avpd_septum = 0;
-  int pressure_iterations = 0, cuts = 0;
+  int newton_iterations = 0, cuts = 0;
   std::string failure;
-  Progress progress("coupled beat", steps, quiet);
   for (int k = 0; k < steps; ++k) {
     const ElectromechanicalStep r = beat.step();
     ep_s += r.ep_s, tension_s += r.tension_s, mech_s += r.mechanics_s;
-    pressure_iterations += r.pressure_iterations, cuts += r.cuts;
+    newton_iterations += r.newton_iterations, cuts += r.cuts;
     if (!r.converged) {
       failure = r.failure;
       break;
@@ -304,9 +302,14 @@ void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, bool with_t
         break;
       }
     }
-    progress.update(k + 1);
+    if (!quiet) // a line per step: on the built-in heart a step takes seconds to minutes
+      std::fprintf(stderr,
+                   "coupled beat %.1f ms: %d Newton iterations, %d cuts; EP %.1f s, tension "
+                   "%.1f s, mechanics %.1f s; LV %.1f mL at %.1f mmHg\n",
+                   t, r.newton_iterations, r.cuts, r.ep_s, r.tension_s, r.mechanics_s,
+                   samples.back().volume_mL[mechanics::ClosedLoopCirculation::LV],
+                   samples.back().pressure_mmHg[mechanics::ClosedLoopCirculation::LV]);
   }
-  progress.finish();
   run.add_stage_time("ep", ep_s);
   run.add_stage_time("tension", tension_s);
   run.add_stage_time("mechanics_and_circulation", mech_s);
@@ -320,7 +323,7 @@ void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, bool with_t
        {"twist_base_deg", twist_base},
        {"mech_unknowns", solid.num_dofs()},
        {"coupling_steps", static_cast<int>(samples.size()) - 1},
-       {"pressure_iterations", pressure_iterations},
+       {"newton_iterations", newton_iterations},
        {"step_cuts", cuts},
        {"min_det_F", solid.min_jacobian()},
        {"seconds_per_simulated_ms", (ep_s + tension_s + mech_s) / std::max(1e-9, beat.time_ms())}});

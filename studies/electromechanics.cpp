@@ -64,7 +64,7 @@ ElectromechanicalStep ElectromechanicalBeat::step() {
     rep.converged = true;
     for (int p = 0; p < parts && rep.converged; ++p) {
       const auto r = coupling_.step(dt, settings_.volume_tolerance_mL);
-      rep.pressure_iterations += r.iterations;
+      rep.newton_iterations += r.iterations;
       if (!r.converged) rep.converged = false, rep.failure = r.failure;
     }
     if (rep.converged) break;

@@ -17,7 +17,7 @@ struct ElectromechanicsSettings {
 
 struct ElectromechanicalStep {
   bool converged = false;
-  int cuts = 0, pressure_iterations = 0;
+  int cuts = 0, newton_iterations = 0;
   double ep_s = 0, tension_s = 0, mechanics_s = 0; // wall time of the parts
   std::string failure;
 };

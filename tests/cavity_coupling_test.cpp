@@ -34,7 +34,7 @@ TEST(CavityCoupling, FeVolumeFollowsTheCirculationAndConservesBlood) {
   }
   const HemodynamicSample s = coupled.sample();
   std::printf("after 20 ms: LV %.2f mL at %.2f mmHg (LA %.2f mmHg), peak mitral flow %.1f mL/s, "
-              "%.1f pressure iterations per step\n",
+              "%.1f Newton iterations per step\n",
               s.volume_mL[1], s.pressure_mmHg[1], s.pressure_mmHg[0], 1e3 * filled,
               iterations / 20.0);
   // Blood is conserved: the 0D invariant with the FE-held LV volume.
@@ -44,6 +44,39 @@ TEST(CavityCoupling, FeVolumeFollowsTheCirculationAndConservesBlood) {
   EXPECT_GT(s.volume_mL[1], v0 + 1);
   EXPECT_GT(s.pressure_mmHg[1], 0.1);
   EXPECT_LT(s.pressure_mmHg[1], s.pressure_mmHg[0] + 1); // still filling: LV below LA
+}
+
+// The volume-coupled Newmark step (displacement and cavity pressure in one Newton): asked for a
+// fixed cavity volume 5 mL above the current one, the pressure it finds must make the ordinary
+// step under that pressure reach the same volume.
+TEST(VolumeCoupledStep, ThePressureFoundGivesThePlainStepTheTargetVolume) {
+  LandProblem lp = make_land_problem(2, 1, 1000);
+  lp.solid.mesh.points *= 3.5;
+  SolidSolver solid(lp.solid);
+  solid.start_dynamics(NewmarkOptions{});
+  const double v0 = cavity_volume_mm3(lp.cavity, solid.current_points()), target = v0 + 5000;
+  VolumeCoupling c;
+  c.surfaces = {0}, c.cavities = {&lp.cavity}, c.tolerance_mm3 = 0.01;
+  c.target = [&](const Eigen::VectorXd&, Eigen::VectorXd& v, Eigen::MatrixXd& dv_dp) {
+    v = Eigen::VectorXd::Constant(1, target), dv_dp = Eigen::MatrixXd::Zero(1, 1);
+  };
+  const SolidSolver::DynamicState start = solid.dynamic_state();
+  Eigen::VectorXd p = Eigen::VectorXd::Zero(1);
+  const NewtonReport r = solid.advance_with_volumes(2.0, c, p);
+  ASSERT_TRUE(r.converged) << r.failure;
+  std::printf("coupled step: %d Newton iterations, p = %.4f kPa\n", r.iterations, p[0]);
+  EXPECT_NEAR(cavity_volume_mm3(lp.cavity, solid.current_points()), target, 0.01);
+  EXPECT_DOUBLE_EQ(solid.pressure(0), p[0]);
+  solid.restore(start);
+  solid.set_pressure(0, 0.0);
+  ASSERT_TRUE(solid.advance(2.0).converged);
+  const double v_unloaded = cavity_volume_mm3(lp.cavity, solid.current_points());
+  solid.restore(start);
+  solid.set_pressure(0, p[0]);
+  ASSERT_TRUE(solid.advance(2.0).converged);
+  // The plain step's volume agrees to the Newton tolerances, far below the 5 mL asked for.
+  EXPECT_NEAR(cavity_volume_mm3(lp.cavity, solid.current_points()), target, 0.1);
+  EXPECT_GT(std::abs(v_unloaded - target), 1000);
 }
 
 } // namespace
