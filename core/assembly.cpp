@@ -35,6 +35,33 @@ SparsityPattern::SparsityPattern(const IndexMatrix& cells, int num_nodes, int do
         rank_[(static_cast<size_t>(c) * n + j) * n + i] =
             static_cast<int>(std::lower_bound(begin, end, cells(i, c)) - begin);
     }
+  // Greedy colouring: each cell takes the first colour none of its nodes has yet.
+  std::vector<std::vector<bool>> node_has(num_nodes);
+  std::vector<int> colour(num_cells);
+  int colours = 0;
+  for (int c = 0; c < num_cells; ++c) {
+    int k = 0;
+    for (;; ++k) {
+      bool free = true;
+      for (int j = 0; j < n && free; ++j) {
+        const auto& h = node_has[cells(j, c)];
+        free = !(k < static_cast<int>(h.size()) && h[k]);
+      }
+      if (free) break;
+    }
+    colour[c] = k, colours = std::max(colours, k + 1);
+    for (int j = 0; j < n; ++j) {
+      auto& h = node_has[cells(j, c)];
+      if (static_cast<int>(h.size()) <= k) h.resize(k + 1, false);
+      h[k] = true;
+    }
+  }
+  colour_start_.assign(colours + 1, 0);
+  for (int c = 0; c < num_cells; ++c) ++colour_start_[colour[c] + 1];
+  for (int k = 0; k < colours; ++k) colour_start_[k + 1] += colour_start_[k];
+  coloured_.resize(num_cells);
+  std::vector<int> next(colour_start_.begin(), colour_start_.end() - 1);
+  for (int c = 0; c < num_cells; ++c) coloured_[next[colour[c]]++] = c;
 }
 
 SparseMatrix SparsityPattern::zero_matrix() const {
@@ -55,7 +82,8 @@ SparseMatrix SparsityPattern::zero_matrix() const {
   return A;
 }
 
-void SparsityPattern::add(SparseMatrix& A, int cell, const Eigen::MatrixXd& Ke) const {
+template <bool Atomic>
+void SparsityPattern::add_values(SparseMatrix& A, int cell, const Eigen::MatrixXd& Ke) const {
   const int n = static_cast<int>(cells_.rows());
   const int* outer = A.outerIndexPtr();
   double* values = A.valuePtr();
@@ -66,12 +94,24 @@ void SparsityPattern::add(SparseMatrix& A, int cell, const Eigen::MatrixXd& Ke) 
       for (int i = 0; i < n; ++i) {
         const int base = col_start + rank_[(static_cast<size_t>(cell) * n + j) * n + i] * dofs_;
         for (int ci = 0; ci < dofs_; ++ci) {
+          if constexpr (Atomic) {
 #pragma omp atomic
-          values[base + ci] += Ke(i * dofs_ + ci, j * dofs_ + cj);
+            values[base + ci] += Ke(i * dofs_ + ci, j * dofs_ + cj);
+          } else {
+            values[base + ci] += Ke(i * dofs_ + ci, j * dofs_ + cj);
+          }
         }
       }
     }
   }
+}
+
+void SparsityPattern::add(SparseMatrix& A, int cell, const Eigen::MatrixXd& Ke) const {
+  add_values<true>(A, cell, Ke);
+}
+
+void SparsityPattern::add_exclusive(SparseMatrix& A, int cell, const Eigen::MatrixXd& Ke) const {
+  add_values<false>(A, cell, Ke);
 }
 
 } // namespace beatfield

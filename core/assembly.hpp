@@ -23,6 +23,14 @@ public:
   // A[dofs of cell] += Ke, where Ke is (n*d) x (n*d) ordered node-major (node * d + component).
   // Safe to call concurrently for different cells (atomic adds).
   void add(SparseMatrix& A, int cell, const Eigen::MatrixXd& Ke) const;
+  // The same without atomics: only for cells of one colour at a time.
+  void add_exclusive(SparseMatrix& A, int cell, const Eigen::MatrixXd& Ke) const;
+
+  // Cells grouped by colour (greedy), no two cells of a colour sharing a node, so the cells of
+  // one colour can be added concurrently without atomics: colour k holds
+  // coloured_cells()[colour_start()[k] .. colour_start()[k + 1]).
+  const std::vector<int>& coloured_cells() const { return coloured_; }
+  const std::vector<int>& colour_start() const { return colour_start_; }
 
   // Zero A's values, then add the element matrix of every cell (OpenMP over cells).
   // element(cell, Ke) fills Ke, already sized (n*d) x (n*d). It runs concurrently on several
@@ -30,15 +38,17 @@ public:
   template <class ElementMatrix> void assemble(SparseMatrix& A, ElementMatrix&& element) const {
     std::fill(A.valuePtr(), A.valuePtr() + A.nonZeros(), 0.0);
     const int n = static_cast<int>(cells_.rows()) * dofs_;
-    const int num_cells = static_cast<int>(cells_.cols());
 #pragma omp parallel
     {
       Eigen::MatrixXd Ke(n, n);
+      for (size_t k = 0; k + 1 < colour_start_.size(); ++k) {
 #pragma omp for schedule(static)
-      for (int c = 0; c < num_cells; ++c) {
-        Ke.setZero();
-        element(c, Ke);
-        add(A, c, Ke);
+        for (int i = colour_start_[k]; i < colour_start_[k + 1]; ++i) {
+          const int c = coloured_[static_cast<size_t>(i)];
+          Ke.setZero();
+          element(c, Ke);
+          add_exclusive(A, c, Ke);
+        }
       }
     }
   }
@@ -49,6 +59,9 @@ private:
   std::vector<int> outer_; // column starts of the scalar (node) pattern
   std::vector<int> inner_; // row nodes, sorted per column
   std::vector<int> rank_;  // per cell, n*n: position of node i within column of node j
+  std::vector<int> coloured_, colour_start_;
+  template <bool Atomic>
+  void add_values(SparseMatrix& A, int cell, const Eigen::MatrixXd& Ke) const;
 };
 
 } // namespace beatfield

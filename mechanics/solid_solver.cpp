@@ -179,7 +179,6 @@ void SolidSolver::impose_prescribed(Eigen::VectorXd& u) const {
 // element inverts (det F <= 0) or a value is not finite.
 bool SolidSolver::evaluate(const Eigen::VectorXd& state, bool with_matrix, Evaluation& out) const {
   const TetMesh& mesh = problem_.mesh;
-  const int nc = mesh.num_cells();
   out.residual.setZero(num_dofs());
   if (with_matrix) {
     if (out.tangent.nonZeros() == 0) out.tangent = pattern_.zero_matrix();
@@ -193,77 +192,84 @@ bool SolidSolver::evaluate(const Eigen::VectorXd& state, bool with_matrix, Evalu
     Eigen::VectorXd r_local = Eigen::VectorXd::Zero(num_dofs());
     Eigen::MatrixXd Ke(10 * D, 10 * D);
     Eigen::Matrix<double, 6, 30> B;
+    // By colour: cells of one colour share no node, so their matrices are added without atomics.
+    const std::vector<int>& coloured = pattern_.coloured_cells();
+    const std::vector<int>& start = pattern_.colour_start();
+    for (size_t colour = 0; colour + 1 < start.size(); ++colour) {
 #pragma omp for schedule(static)
-    for (int c = 0; c < nc; ++c) {
-      if (!ok) continue;
-      const RegionMaterial& mat = *cell_material_[c];
-      Eigen::Matrix<double, 3, 10> x;
-      Eigen::Vector4d p; // vertex pressures (kPa)
-      for (int a = 0; a < 10; ++a) {
-        const int n = mesh.cells(a, c);
-        x.col(a) = mesh.points.col(n) + state.segment<3>(D * n);
-        if (a < 4) p[a] = state[D * n + 3];
-      }
-      Eigen::Matrix<double, 10 * D, 1> re = Eigen::Matrix<double, 10 * D, 1>::Zero();
-      if (with_matrix) Ke.setZero();
-      const double inv_kappa = 1.0 / mat.bulk_modulus_kPa;
-      for (int q = 0; q < nq_; ++q) {
-        const size_t g = size_t(c) * nq_ + q;
-        const auto& G = gradient_[g];
-        const Eigen::Vector4d& psi = pressure_shape_[q];
-        const double w = gauss_weight_[g];
-        const Eigen::Matrix3d F = x * G;
-        const double J = F.determinant();
-        if (!(J > 0)) {
-          ok = false;
-          break;
-        }
-        MaterialResponse m = isochoric_response(*mat.law, F.transpose() * F, frame_[g]);
-        const Eigen::Vector3d f0 = frame_[g].col(0);
-        m.S += active_tension_[g] * voigt::from_tensor(f0 * f0.transpose());
-        const Eigen::Matrix3d S = voigt::to_tensor(m.S);
-        const double ph = psi.dot(p);
-        // Perturbed Lagrangian: W_iso + p (J - 1) - p^2 / (2 kappa).
-        energy += w * (m.energy_kPa + ph * (J - 1) - 0.5 * ph * ph * inv_kappa);
-        const Eigen::Matrix<double, 3, 10> PG = (F * S) * G.transpose();
-        const Eigen::Matrix<double, 10, 3> b = G * F.inverse(); // spatial gradients
-        for (int a = 0; a < 10; ++a)
-          re.segment<3>(D * a) += w * (PG.col(a) + ph * J * b.row(a).transpose());
-        for (int k = 0; k < 4; ++k) re[D * k + 3] += w * psi[k] * (J - 1 - ph * inv_kappa);
-        if (!with_matrix) continue;
-        for (int a = 0; a < 10; ++a)
-          for (int i = 0; i < 3; ++i) {
-            const int col = 3 * a + i;
-            B(0, col) = F(i, 0) * G(a, 0);
-            B(1, col) = F(i, 1) * G(a, 1);
-            B(2, col) = F(i, 2) * G(a, 2);
-            B(3, col) = F(i, 0) * G(a, 1) + F(i, 1) * G(a, 0);
-            B(4, col) = F(i, 1) * G(a, 2) + F(i, 2) * G(a, 1);
-            B(5, col) = F(i, 0) * G(a, 2) + F(i, 2) * G(a, 0);
-          }
-        const Eigen::Matrix<double, 30, 30> Kmat = w * B.transpose() * m.D * B;
-        const Eigen::Matrix<double, 10, 10> geo = w * G * S * G.transpose();
-        const double s = ph * w * J;
+      for (int k = start[colour]; k < start[colour + 1]; ++k) {
+        const int c = coloured[static_cast<size_t>(k)];
+        if (!ok) continue;
+        const RegionMaterial& mat = *cell_material_[c];
+        Eigen::Matrix<double, 3, 10> x;
+        Eigen::Vector4d p; // vertex pressures (kPa)
         for (int a = 0; a < 10; ++a) {
-          for (int bb = 0; bb < 10; ++bb) {
-            Eigen::Matrix3d k = Kmat.block<3, 3>(3 * a, 3 * bb);
-            k.diagonal().array() += geo(a, bb);
-            // d(J F^-T grad N_a)/du_b = J (b_a b_b^T - b_b b_a^T)
-            k += s * (b.row(a).transpose() * b.row(bb) - b.row(bb).transpose() * b.row(a));
-            Ke.block<3, 3>(D * a, D * bb) += k;
-          }
-          for (int k = 0; k < 4; ++k) {
-            const Eigen::Vector3d up = w * J * psi[k] * b.row(a).transpose();
-            Ke.block<3, 1>(D * a, D * k + 3) += up;
-            Ke.block<1, 3>(D * k + 3, D * a) += up.transpose();
-          }
+          const int n = mesh.cells(a, c);
+          x.col(a) = mesh.points.col(n) + state.segment<3>(D * n);
+          if (a < 4) p[a] = state[D * n + 3];
         }
-        for (int k = 0; k < 4; ++k)
-          for (int l = 0; l < 4; ++l) Ke(D * k + 3, D * l + 3) -= w * psi[k] * psi[l] * inv_kappa;
+        Eigen::Matrix<double, 10 * D, 1> re = Eigen::Matrix<double, 10 * D, 1>::Zero();
+        if (with_matrix) Ke.setZero();
+        const double inv_kappa = 1.0 / mat.bulk_modulus_kPa;
+        for (int q = 0; q < nq_; ++q) {
+          const size_t g = size_t(c) * nq_ + q;
+          const auto& G = gradient_[g];
+          const Eigen::Vector4d& psi = pressure_shape_[q];
+          const double w = gauss_weight_[g];
+          const Eigen::Matrix3d F = x * G;
+          const double J = F.determinant();
+          if (!(J > 0)) {
+            ok = false;
+            break;
+          }
+          MaterialResponse m = isochoric_response(*mat.law, F.transpose() * F, frame_[g]);
+          const Eigen::Vector3d f0 = frame_[g].col(0);
+          m.S += active_tension_[g] * voigt::from_tensor(f0 * f0.transpose());
+          const Eigen::Matrix3d S = voigt::to_tensor(m.S);
+          const double ph = psi.dot(p);
+          // Perturbed Lagrangian: W_iso + p (J - 1) - p^2 / (2 kappa).
+          energy += w * (m.energy_kPa + ph * (J - 1) - 0.5 * ph * ph * inv_kappa);
+          const Eigen::Matrix<double, 3, 10> PG = (F * S) * G.transpose();
+          const Eigen::Matrix<double, 10, 3> b = G * F.inverse(); // spatial gradients
+          for (int a = 0; a < 10; ++a)
+            re.segment<3>(D * a) += w * (PG.col(a) + ph * J * b.row(a).transpose());
+          for (int k = 0; k < 4; ++k) re[D * k + 3] += w * psi[k] * (J - 1 - ph * inv_kappa);
+          if (!with_matrix) continue;
+          for (int a = 0; a < 10; ++a)
+            for (int i = 0; i < 3; ++i) {
+              const int col = 3 * a + i;
+              B(0, col) = F(i, 0) * G(a, 0);
+              B(1, col) = F(i, 1) * G(a, 1);
+              B(2, col) = F(i, 2) * G(a, 2);
+              B(3, col) = F(i, 0) * G(a, 1) + F(i, 1) * G(a, 0);
+              B(4, col) = F(i, 1) * G(a, 2) + F(i, 2) * G(a, 1);
+              B(5, col) = F(i, 0) * G(a, 2) + F(i, 2) * G(a, 0);
+            }
+          const Eigen::Matrix<double, 30, 30> Kmat = w * B.transpose() * m.D * B;
+          const Eigen::Matrix<double, 10, 10> geo = w * G * S * G.transpose();
+          const double s = ph * w * J;
+          for (int a = 0; a < 10; ++a) {
+            for (int bb = 0; bb < 10; ++bb) {
+              Eigen::Matrix3d k = Kmat.block<3, 3>(3 * a, 3 * bb);
+              k.diagonal().array() += geo(a, bb);
+              // d(J F^-T grad N_a)/du_b = J (b_a b_b^T - b_b b_a^T)
+              k += s * (b.row(a).transpose() * b.row(bb) - b.row(bb).transpose() * b.row(a));
+              Ke.block<3, 3>(D * a, D * bb) += k;
+            }
+            for (int k = 0; k < 4; ++k) {
+              const Eigen::Vector3d up = w * J * psi[k] * b.row(a).transpose();
+              Ke.block<3, 1>(D * a, D * k + 3) += up;
+              Ke.block<1, 3>(D * k + 3, D * a) += up.transpose();
+            }
+          }
+          for (int k = 0; k < 4; ++k)
+            for (int l = 0; l < 4; ++l) Ke(D * k + 3, D * l + 3) -= w * psi[k] * psi[l] * inv_kappa;
+        }
+        if (!ok) continue;
+        for (int a = 0; a < 10; ++a)
+          r_local.segment<D>(D * mesh.cells(a, c)) += re.segment<D>(D * a);
+        if (with_matrix) pattern_.add_exclusive(out.tangent, c, Ke);
       }
-      if (!ok) continue;
-      for (int a = 0; a < 10; ++a) r_local.segment<D>(D * mesh.cells(a, c)) += re.segment<D>(D * a);
-      if (with_matrix) pattern_.add(out.tangent, c, Ke);
     }
 #pragma omp critical
     out.residual += r_local;
@@ -361,12 +367,17 @@ NewtonReport SolidSolver::newton(const EvaluationFunction& eval, const VolumeCou
                        Eigen::VectorXd& du, Eigen::VectorXd& dp) {
     solve(-ev.residual, du);
     if (!coupling) return;
-    Eigen::MatrixXd B(du.size(), m);
-    for (int k = 0; k < m; ++k) {
-      Eigen::VectorXd b;
-      solve(-ev.load_per_pressure.col(k), b);
-      B.col(k) = b;
+    // B is kept with its factorization (a modified Newton in the pressures as in the rest).
+    if (border_factorization_ != factorizations_done_ || border_.cols() != m) {
+      border_.resize(du.size(), m);
+      for (int k = 0; k < m; ++k) {
+        Eigen::VectorXd b;
+        solve(-ev.load_per_pressure.col(k), b);
+        border_.col(k) = b;
+      }
+      border_factorization_ = factorizations_done_;
     }
+    const Eigen::MatrixXd& B = border_;
     const Eigen::MatrixXd S = ev.volume_gradient.transpose() * B - ev.target_jacobian;
     dp = S.partialPivLu().solve(-ev.volume_residual - ev.volume_gradient.transpose() * du);
     du += B * dp;
@@ -575,6 +586,7 @@ int SolidSolver::preconditioned_solve(const SparseMatrix& K, const Eigen::Vector
 
 void SolidSolver::factorize(const SparseMatrix& K) {
   factorized_ = false;
+  ++factorizations_done_;
   use_cholmod_ = false;
   if (options_.linear_solver == "block") {
     try {

@@ -186,6 +186,9 @@ private:
   bool cholmod_analysed_ = false, umfpack_analysed_ = false;
   bool factorized_ = false, use_cholmod_ = false, refactorize_ = false;
   void factorize(const SparseMatrix& K);
+  long factorizations_done_ = 0;
+  Eigen::MatrixXd border_;         // K^-1 (-dR/dp) of a volume coupling, for the factorization
+  long border_factorization_ = -1; // it was computed with
   void solve_factorized(const Eigen::VectorXd& rhs, Eigen::VectorXd& du);
   // "block": the preconditioner's parts, its application, and GMRES with it (iterations, or -1).
   void factorize_blocks(const SparseMatrix& K);
