@@ -1,5 +1,7 @@
 #include "mechanics/cavity_coupling.hpp"
 
+#include "core/stopwatch.hpp"
+
 #include "core/error.hpp"
 #include "core/stiff_ode.hpp"
 
@@ -80,6 +82,7 @@ CavityCirculationCoupling::StepReport CavityCirculationCoupling::step(double dt,
   // The 0D volumes after the step at FE pressures p (kPa), dV/dp by finite differences of the 0D
   // step (cheap next to an assembly).
   c.target = [&](const Eigen::VectorXd& p_kPa, Eigen::VectorXd& v_mm3, Eigen::MatrixXd& dv_dp) {
+    const auto t0 = std::chrono::steady_clock::now();
     std::vector<double> p(m);
     for (int k = 0; k < m; ++k) p[k] = p_kPa[k] / kKpaPerMmHg;
     const std::vector<double> y = advance_0d(dt, p);
@@ -94,6 +97,7 @@ CavityCirculationCoupling::StepReport CavityCirculationCoupling::step(double dt,
         dv_dp(i, k) =
             1e3 * (yq[chambers_[i].chamber] - y[chambers_[i].chamber]) / (dp_mmHg * kKpaPerMmHg);
     }
+    rep.circulation_s += seconds_since(t0);
   };
   Eigen::VectorXd p(m);
   for (int k = 0; k < m; ++k) p[k] = p_[k] * kKpaPerMmHg;
@@ -106,7 +110,9 @@ CavityCirculationCoupling::StepReport CavityCirculationCoupling::step(double dt,
   }
   rep.converged = true;
   for (int k = 0; k < m; ++k) p_[k] = p[k] / kKpaPerMmHg;
+  const auto final_0d = std::chrono::steady_clock::now();
   y_ = advance_0d(dt, p_);
+  rep.circulation_s += seconds_since(final_0d);
   const std::vector<double> v = fe_volumes();
   for (int k = 0; k < m; ++k)
     rep.volume_mismatch_mL =

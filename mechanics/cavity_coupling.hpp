@@ -30,6 +30,7 @@ public:
     bool converged = false;
     int iterations = 0;            // Newton iterations of the coupled step
     double volume_mismatch_mL = 0; // largest |V_FE - V_0D| at the end
+    double circulation_s = 0;      // wall time of the 0D steps within it
     std::string failure;
   };
   // One step of dt; on failure the solid and the circulation are left at the step's start.

@@ -10,6 +10,7 @@
 #include "mechanics/solid_solver.hpp"
 #include "studies/command_options.hpp"
 #include "studies/commands.hpp"
+#include "studies/coupled_beat.hpp"
 #include "studies/heart_mechanics.hpp"
 #include "studies/model_cache.hpp"
 #include "studies/moving_torso_forward.hpp"
@@ -303,6 +304,33 @@ void bench_heart_mech(const Config& cfg, const std::string& linear_solver, RunFo
        {tag + "solve_s_per_factorization", r.solve_seconds / std::max(1, r.factorizations)}});
 }
 
+// A short coupled beat (no torso unless `torso`) in a run folder of its own: the reload, then
+// seconds per simulated ms of EP, tension, mechanics, circulation (and the moving torso).
+void bench_beat(const Config& cfg, bool torso, RunFolder& run, bool quiet) {
+  const std::string preset = cfg.get_string("model.preset");
+  RunFolder beat_run(torso ? "beat-dynamic" : "beat-mechanics", run.path() / ("beat-" + preset),
+                     command_line());
+  beat_run.set_config(cfg);
+  const CoupledBeatCost c = run_coupled_beat(cfg, beat_run, quiet, torso);
+  beat_run.finish("completed");
+  const double ms = std::max(1e-9, c.simulated_ms);
+  std::printf(
+      "  beat on %s (%g ms simulated at mech.dt_ms %g, %s): reload %.1f s; per simulated ms "
+      "EP %.2f s, tension %.2f s, mechanics %.2f s, circulation %.3f s, torso %.2f s; "
+      "%.1f Newton iterations per ms\n",
+      preset.c_str(), c.simulated_ms, cfg.get_double("mech.dt_ms"),
+      torso ? "with the moving torso" : "no torso", c.reload_s, c.ep_s / ms, c.tension_s / ms,
+      c.mechanics_s / ms, c.circulation_s / ms, c.torso_s / ms, c.newton_iterations / ms);
+  const std::string tag = "beat_" + preset + "_";
+  run.set_metrics({{tag + "reload_s", c.reload_s},
+                   {tag + "ep_s_per_ms", c.ep_s / ms},
+                   {tag + "tension_s_per_ms", c.tension_s / ms},
+                   {tag + "mechanics_s_per_ms", c.mechanics_s / ms},
+                   {tag + "circulation_s_per_ms", c.circulation_s / ms},
+                   {tag + "torso_s_per_ms", c.torso_s / ms},
+                   {tag + "newton_iterations_per_ms", c.newton_iterations / ms}});
+}
+
 } // namespace
 
 void register_bench_command(CLI::App& app) {
@@ -390,6 +418,31 @@ void register_bench_command(CLI::App& app) {
       CommandOptions o = *mech_opts;
       o.sets.push_back("model.preset=" + preset);
       bench_heart_mech(o.resolve(), *mech_solver, run, mech_opts->quiet);
+    }
+    run.finish("completed");
+  });
+
+  auto beat_opts = std::make_shared<CommandOptions>();
+  auto beat_heart = std::make_shared<std::vector<std::string>>(std::vector<std::string>{"coarse"});
+  auto beat_ms = std::make_shared<double>(10);
+  auto beat_torso = std::make_shared<bool>(false);
+  CLI::App* beat = bench->add_subcommand(
+      "beat", "the coupled beat on model presets: reload, then seconds per simulated ms of EP, "
+              "tension, mechanics, circulation (and the moving torso)");
+  beat->add_option("--heart", *beat_heart, "model presets")
+      ->check(CLI::IsMember({"coarse", "default", "fine"}))
+      ->capture_default_str();
+  beat->add_option("--ms", *beat_ms, "simulated ms after the reload")->capture_default_str();
+  beat->add_flag("--torso", *beat_torso, "with the moving torso (beat --dynamic)");
+  beat_opts->add_to(*beat);
+  beat->callback([beat_opts, beat_heart, beat_ms, beat_torso] {
+    RunFolder run("bench-beat", beat_opts->out, command_line());
+    std::printf("beatfield bench beat: %d OpenMP threads\n", omp_get_max_threads());
+    for (const auto& preset : *beat_heart) {
+      CommandOptions o = *beat_opts;
+      o.sets.push_back("model.preset=" + preset);
+      o.sets.push_back("beat.duration_ms=" + std::to_string(*beat_ms));
+      bench_beat(o.resolve(), *beat_torso, run, beat_opts->quiet);
     }
     run.finish("completed");
   });

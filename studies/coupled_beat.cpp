@@ -2,6 +2,7 @@
 
 #include "core/error.hpp"
 #include "core/io/xdmf.hpp"
+#include "core/stopwatch.hpp"
 #include "data/model_labels.hpp"
 #include "ecg/ecg_csv.hpp"
 #include "ecg/leads.hpp"
@@ -169,7 +170,8 @@ private:
 
 } // namespace
 
-void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, bool with_torso) {
+CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, bool with_torso) {
+  CoupledBeatCost cost;
   auto say = [quiet](const std::string& s) {
     if (!quiet) std::printf("%s\n", s.c_str());
   };
@@ -206,6 +208,7 @@ void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, bool with_t
   solid.set_verbose(!quiet); // minutes of silence otherwise
   {
     RunFolder::Stage stage(run, "reload");
+    const auto reload_start = std::chrono::steady_clock::now();
     const LoadPathReport r = solid.solve_load_path(
         [&](double s) {
           for (int k = 0; k < 4; ++k)
@@ -217,6 +220,7 @@ void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, bool with_t
                   std::to_string(r.reached) + ": " + r.failure);
     say("inflated to the diastatic pressures: " + std::to_string(r.newton_iterations) +
         " Newton iterations");
+    cost.reload_s = seconds_since(reload_start);
   }
   solid.set_verbose(false);
   NewmarkOptions newmark;
@@ -267,13 +271,17 @@ void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, bool with_t
   const double heart_every = cfg.get_double("mech.output_every_ms"),
                vm_every = cfg.get_double("beat.vm_every_ms");
   const int steps = static_cast<int>(std::ceil(duration / settings.dt_ms - 1e-9));
-  double ep_s = 0, tension_s = 0, mech_s = 0, esv = 1e300;
+  double& ep_s = cost.ep_s;
+  double& tension_s = cost.tension_s;
+  double& mech_s = cost.mechanics_s;
+  double esv = 1e300;
   double twist_apex = 0, twist_base = 0, avpd_lv = 0, avpd_rv = 0, avpd_septum = 0;
   int newton_iterations = 0, cuts = 0;
   std::string failure;
   for (int k = 0; k < steps; ++k) {
     const ElectromechanicalStep r = beat.step();
     ep_s += r.ep_s, tension_s += r.tension_s, mech_s += r.mechanics_s;
+    cost.circulation_s += r.circulation_s;
     newton_iterations += r.newton_iterations, cuts += r.cuts;
     if (!r.converged) {
       failure = r.failure;
@@ -296,7 +304,9 @@ void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, bool with_t
     write_frames(t, x, due(heart_every), due(vm_every));
     if (due(ecg_every)) {
       try {
+        const auto frame_start = std::chrono::steady_clock::now();
         record_ecg(t, x);
+        cost.torso_s += seconds_since(frame_start);
       } catch (const Error& e) {
         failure = std::string("the moving conductor failed: ") + e.what();
         break;
@@ -305,31 +315,36 @@ void run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, bool with_t
     if (!quiet) // a line per step: on the built-in heart a step takes seconds to minutes
       std::fprintf(stderr,
                    "coupled beat %.1f ms: %d Newton iterations, %d cuts; EP %.1f s, tension "
-                   "%.1f s, mechanics %.1f s; LV %.1f mL at %.1f mmHg\n",
+                   "%.1f s, mechanics %.1f s, circulation %.2f s; LV %.1f mL at %.1f mmHg\n",
                    t, r.newton_iterations, r.cuts, r.ep_s, r.tension_s, r.mechanics_s,
-                   samples.back().volume_mL[mechanics::ClosedLoopCirculation::LV],
+                   r.circulation_s, samples.back().volume_mL[mechanics::ClosedLoopCirculation::LV],
                    samples.back().pressure_mmHg[mechanics::ClosedLoopCirculation::LV]);
   }
   run.add_stage_time("ep", ep_s);
   run.add_stage_time("tension", tension_s);
-  run.add_stage_time("mechanics_and_circulation", mech_s);
+  run.add_stage_time("mechanics", mech_s);
+  run.add_stage_time("circulation", cost.circulation_s);
+  cost.simulated_ms = beat.time_ms();
+  cost.newton_iterations = newton_iterations;
   report_hemodynamics(run, samples, samples);
   if (torso) torso->finish(cfg, run);
-  run.set_metrics(
-      {{"avpd_lv_mm", avpd_lv},
-       {"avpd_rv_mm", avpd_rv},
-       {"avpd_septum_mm", avpd_septum},
-       {"twist_apex_deg", twist_apex},
-       {"twist_base_deg", twist_base},
-       {"mech_unknowns", solid.num_dofs()},
-       {"coupling_steps", static_cast<int>(samples.size()) - 1},
-       {"newton_iterations", newton_iterations},
-       {"step_cuts", cuts},
-       {"min_det_F", solid.min_jacobian()},
-       {"seconds_per_simulated_ms", (ep_s + tension_s + mech_s) / std::max(1e-9, beat.time_ms())}});
+  run.set_metrics({{"avpd_lv_mm", avpd_lv},
+                   {"avpd_rv_mm", avpd_rv},
+                   {"avpd_septum_mm", avpd_septum},
+                   {"twist_apex_deg", twist_apex},
+                   {"twist_base_deg", twist_base},
+                   {"mech_unknowns", solid.num_dofs()},
+                   {"coupling_steps", static_cast<int>(samples.size()) - 1},
+                   {"newton_iterations", newton_iterations},
+                   {"step_cuts", cuts},
+                   {"min_det_F", solid.min_jacobian()},
+                   {"seconds_per_simulated_ms",
+                    (ep_s + tension_s + mech_s + cost.circulation_s + cost.torso_s) /
+                        std::max(1e-9, beat.time_ms())}});
   if (!failure.empty())
     throw Error("coupled beat stopped at " + std::to_string(beat.time_ms()) + " ms (" + failure +
                 "); the outputs up to there are written");
+  return cost;
 }
 
 } // namespace beatfield

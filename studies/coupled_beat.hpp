@@ -15,6 +15,12 @@ namespace beatfield {
 // gives the 12 leads (leads.csv, WFDB, ecg.png) and the BSPM (bspm.xdmf, maps, movie). A step
 // whose mechanics or remesh fails stops the run with the outputs so far and an Error naming the
 // time.
-void run_coupled_beat(const Config& config, RunFolder& run, bool quiet, bool torso);
+// Wall time of its parts (s): the passive inflation, then per part of the beat.
+struct CoupledBeatCost {
+  double simulated_ms = 0, reload_s = 0;
+  double ep_s = 0, tension_s = 0, mechanics_s = 0, circulation_s = 0, torso_s = 0;
+  int newton_iterations = 0;
+};
+CoupledBeatCost run_coupled_beat(const Config& config, RunFolder& run, bool quiet, bool torso);
 
 } // namespace beatfield

@@ -64,12 +64,12 @@ ElectromechanicalStep ElectromechanicalBeat::step() {
     rep.converged = true;
     for (int p = 0; p < parts && rep.converged; ++p) {
       const auto r = coupling_.step(dt, settings_.volume_tolerance_mL);
-      rep.newton_iterations += r.iterations;
+      rep.newton_iterations += r.iterations, rep.circulation_s += r.circulation_s;
       if (!r.converged) rep.converged = false, rep.failure = r.failure;
     }
     if (rep.converged) break;
   }
-  rep.mechanics_s = seconds_since(start);
+  rep.mechanics_s = seconds_since(start) - rep.circulation_s;
   if (!rep.converged)
     rep.failure = "mechanics step at " + std::to_string(coupling_.time_ms()) + " ms failed after " +
                   std::to_string(rep.cuts) + " cuts: " + rep.failure;

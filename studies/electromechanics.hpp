@@ -18,7 +18,7 @@ struct ElectromechanicsSettings {
 struct ElectromechanicalStep {
   bool converged = false;
   int cuts = 0, newton_iterations = 0;
-  double ep_s = 0, tension_s = 0, mechanics_s = 0; // wall time of the parts
+  double ep_s = 0, tension_s = 0, mechanics_s = 0, circulation_s = 0; // wall time of the parts
   std::string failure;
 };
 
