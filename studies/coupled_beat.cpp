@@ -266,7 +266,14 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   };
   std::vector<mechanics::HemodynamicSample> samples{beat.sample()};
   write_frames(0, x_start, true, true);
-  record_ecg(0, x_start);
+  try {
+    record_ecg(0, x_start);
+  } catch (const Error& e) {
+    throw Error(std::string("the moving conductor failed at 0 ms, after the passive inflation (an "
+                            "epicardium through the pericardial cavity wall intersects it: is "
+                            "mech.contact_penalty_kPa_per_mm 0?): ") +
+                e.what());
+  }
   const double duration = cfg.get_double("beat.duration_ms");
   const double heart_every = cfg.get_double("mech.output_every_ms"),
                vm_every = cfg.get_double("beat.vm_every_ms");
@@ -308,7 +315,7 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
         record_ecg(t, x);
         cost.torso_s += seconds_since(frame_start);
       } catch (const Error& e) {
-        failure = std::string("the moving conductor failed: ") + e.what();
+        failure = "the moving conductor failed at step " + std::to_string(k + 1) + ": " + e.what();
         break;
       }
     }
