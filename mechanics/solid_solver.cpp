@@ -95,9 +95,10 @@ SolidSolver::SolidSolver(SolidProblem problem, NewtonOptions options)
                        pattern_, robin_stiffness_, robin_damping_);
   u_ = Eigen::VectorXd::Zero(num_dofs());
   const std::string& ls = options_.linear_solver;
-  if (ls != "symmetric" && ls != "umfpack" && ls != "block")
-    throw Error("mechanics: linear solver must be 'block', 'symmetric' or 'umfpack' (got '" + ls +
-                "')");
+  if (ls != "symmetric" && ls != "umfpack" && ls != "block" && ls != "umfpack-gmres")
+    throw Error("mechanics: linear solver must be 'block', 'symmetric', 'umfpack' or "
+                "'umfpack-gmres' (got '" +
+                ls + "')");
   umfpack_ = make_linear_solver({"umfpack"});
   cholmod_ = make_linear_solver({ls == "block" ? "cholmod" : "ldlt"});
   if (ls == "block")
@@ -406,10 +407,10 @@ NewtonReport SolidSolver::newton(const EvaluationFunction& eval, const VolumeCou
     if (it == options_.max_iterations)
       return failed("Newton did not converge in " + std::to_string(it) + " iterations (residual " +
                     std::to_string(rep.residual_norm) + " mN)");
-    if (options_.linear_solver == "block") {
+    if (options_.linear_solver == "block" || options_.linear_solver == "umfpack-gmres") {
       // The exact Newton step by GMRES on the full tangent, preconditioned by the block
-      // factorization of this or an earlier tangent; refactorized when the iterations grow (the
-      // factorization went stale) or do not converge.
+      // factorization (or the LU) of this or an earlier tangent; refactorized when the
+      // iterations grow (the factorization went stale) or do not converge.
       const auto t0 = Clock::now();
       int most = 0;
       bool diverged = false;

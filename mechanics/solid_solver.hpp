@@ -29,10 +29,12 @@ struct NewtonOptions {
   // UMFPACK on the full tangent if a zero pivot appears. "block": GMRES on the full tangent,
   // preconditioned by a CHOLMOD supernodal Cholesky factor of the tangent with the pressure
   // mass lumped and eliminated (UMFPACK's LU of the full tangent when that is not positive
-  // definite). "umfpack": always the full tangent.
+  // definite). "umfpack": always the full tangent. "umfpack-gmres": GMRES on the full tangent
+  // preconditioned by the UMFPACK LU of this or an earlier tangent (kept across Newton iterations
+  // and time steps while GMRES converges quickly).
   std::string linear_solver = "umfpack";
-  // "block": GMRES relative tolerance and iteration cap (a quarter of the cap used makes the next
-  // Newton iteration refactorize).
+  // "block", "umfpack-gmres": GMRES relative tolerance and iteration cap (a quarter of the cap
+  // used makes the next Newton iteration refactorize).
   double krylov_tolerance = 1e-8;
   int max_krylov_iterations = 200;
   bool verbose = false; // one line per Newton iteration on stderr

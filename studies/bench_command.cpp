@@ -399,9 +399,10 @@ void register_bench_command(CLI::App& app) {
   auto mech_heart = std::make_shared<std::vector<std::string>>();
   auto mech_solver = std::make_shared<std::string>("umfpack");
   mech->add_option("--linear-solver", *mech_solver,
-                   "umfpack (full tangent), block (GMRES with a CHOLMOD Cholesky preconditioner) "
-                   "or symmetric (CHOLMOD LDL')")
-      ->check(CLI::IsMember({"umfpack", "block", "symmetric"}))
+                   "umfpack (full tangent), umfpack-gmres (GMRES preconditioned by an earlier "
+                   "LU), block (GMRES with a CHOLMOD Cholesky preconditioner) or symmetric "
+                   "(CHOLMOD LDL')")
+      ->check(CLI::IsMember({"umfpack", "umfpack-gmres", "block", "symmetric"}))
       ->capture_default_str();
   mech->add_option("--heart", *mech_heart,
                    "also inflate the built-in heart's mechanics mesh at these model presets")

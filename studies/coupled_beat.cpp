@@ -185,17 +185,25 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   ep::MonodomainSolver& ep = heart.solver();
 
   HeartSolid h = heart_solid(model);
-  const double penalty = cfg.get_double("mech.contact_penalty_kPa_per_mm");
-  if (penalty > 0) {
+  const std::string pericardium = cfg.get_string("mech.pericardium");
+  if (pericardium == "contact") {
     ContactCondition contact;
     contact.surface = {h.epicardium, "epicardium"};
     contact.obstacle_points_mm = h.sac_points_mm;
     contact.obstacle_triangles = h.sac_triangles;
-    contact.penalty_kPa_per_mm = penalty;
+    contact.penalty_kPa_per_mm = cfg.get_double("mech.contact_penalty_kPa_per_mm");
     h.problem.contact.push_back(contact);
+  } else if (pericardium == "robin") {
+    // Normal springs and dashpots on the epicardium facing the sac (Pfaller et al. 2019).
+    RobinCondition robin;
+    robin.surface = {h.epicardium, "epicardium"};
+    robin.normal_stiffness_kPa_per_mm = cfg.get_double("mech.robin_normal_kPa_per_mm");
+    robin.normal_damping_kPa_ms_per_mm = cfg.get_double("mech.robin_damping_kPa_ms_per_mm");
+    h.problem.robin.push_back(robin);
   }
   NewtonOptions newton;
   newton.linear_solver = cfg.get_string("mech.linear_solver");
+  newton.max_krylov_iterations = cfg.get_int("mech.gmres_max_iterations");
   newton.absolute_tolerance = 1e-5, newton.relative_tolerance = 1e-6;
   SolidSolver solid(h.problem, newton);
   say("heart solid: " + std::to_string(h.problem.mesh.num_cells()) + " P2 tets, " +
@@ -271,7 +279,7 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   } catch (const Error& e) {
     throw Error(std::string("the moving conductor failed at 0 ms, after the passive inflation (an "
                             "epicardium through the pericardial cavity wall intersects it: is "
-                            "mech.contact_penalty_kPa_per_mm 0?): ") +
+                            "mech.pericardium none?): ") +
                 e.what());
   }
   const double duration = cfg.get_double("beat.duration_ms");

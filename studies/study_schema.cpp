@@ -97,8 +97,13 @@ const Schema& study_schema() {
     s.add(number_setting("mech.dt_ms", 1.0, "ms", 0.01, 50,
                          "electromechanical coupling step: one mechanics step, EP sub-steps "
                          "inside"));
-    s.add(choice_setting("mech.linear_solver", "umfpack", {"umfpack", "block", "symmetric"},
-                         "linear solver of the heart's Newton iterations"));
+    s.add(choice_setting("mech.linear_solver", "umfpack",
+                         {"umfpack", "umfpack-gmres", "block", "symmetric"},
+                         "linear solver of the heart's Newton iterations (umfpack-gmres: GMRES "
+                         "preconditioned by an earlier LU, refactorized when it slows down)"));
+    s.add(integer_setting("mech.gmres_max_iterations", 40, 2, 1000,
+                          "umfpack-gmres and block: GMRES iteration cap; a quarter of it used "
+                          "makes the next Newton iteration refactorize"));
     s.add(choice_setting("mech.tension_model", "land2017", ep::tension_model_ids(),
                          "active tension model at every EP node"));
     s.add(number_setting("mech.newmark_gamma", 0.6, "", 0.5, 1,
@@ -107,9 +112,15 @@ const Schema& study_schema() {
                          "ring when the valves switch"));
     s.add(integer_setting("mech.reload_steps", 4, 1, 1000,
                           "load steps of the passive inflation to the diastatic pressures"));
-    s.add(number_setting("mech.contact_penalty_kPa_per_mm", 200.0, "kPa/mm", 0, 1e6,
-                         "pericardium: penalty of the epicardium against the sac (0: no "
-                         "contact)"));
+    s.add(choice_setting("mech.pericardium", "contact", {"contact", "robin", "none"},
+                         "the pericardium: penalty contact of the epicardium with the sac, normal "
+                         "springs and dashpots on the epicardium (Pfaller et al. 2019), or none"));
+    s.add(number_setting("mech.contact_penalty_kPa_per_mm", 200.0, "kPa/mm", 1e-6, 1e6,
+                         "pericardium contact: penalty of the epicardium against the sac"));
+    s.add(number_setting("mech.robin_normal_kPa_per_mm", 1.0, "kPa/mm", 0, 1e6,
+                         "pericardium robin: normal spring stiffness per epicardial area"));
+    s.add(number_setting("mech.robin_damping_kPa_ms_per_mm", 5.0, "kPa ms/mm", 0, 1e6,
+                         "pericardium robin: normal dashpot per epicardial area"));
     s.add(number_setting("mech.output_every_ms", 5.0, "ms", 0.01, 1e5,
                          "interval of the deforming-heart frames"));
     for (const char* v : {"enddiastatic", "enddiastolic", "endsystolic"})

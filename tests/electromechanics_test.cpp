@@ -22,6 +22,7 @@ TEST(Electromechanics, EllipsoidLvBeatsThroughThePhasesAndConservesBlood) {
   NewtonOptions newton;
   newton.absolute_tolerance = 1e-5, newton.relative_tolerance = 1e-6;
   newton.reuse_contraction = 0.05;
+  newton.linear_solver = "umfpack-gmres", newton.max_krylov_iterations = 40;
 
   SolidSolver solid(lp.solid, newton);
   NewmarkOptions newmark;
