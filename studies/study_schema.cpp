@@ -112,9 +112,12 @@ const Schema& study_schema() {
                          "ring when the valves switch"));
     s.add(integer_setting("mech.reload_steps", 4, 1, 1000,
                           "load steps of the passive inflation to the diastatic pressures"));
-    s.add(choice_setting("mech.pericardium", "contact", {"contact", "robin", "none"},
-                         "the pericardium: penalty contact of the epicardium with the sac, normal "
-                         "springs and dashpots on the epicardium (Pfaller et al. 2019), or none"));
+    s.add(
+        choice_setting("mech.pericardium", "robin", {"contact", "robin", "none"},
+                       "the pericardium: penalty contact of the epicardium with the sac, normal "
+                       "springs and dashpots on the epicardium (Pfaller et al. 2019; the default: "
+                       "the coarse heart's inflation against the contact does not converge yet), "
+                       "or none"));
     s.add(number_setting("mech.contact_penalty_kPa_per_mm", 200.0, "kPa/mm", 1e-6, 1e6,
                          "pericardium contact: penalty of the epicardium against the sac"));
     s.add(number_setting("mech.robin_normal_kPa_per_mm", 1.0, "kPa/mm", 0, 1e6,
