@@ -213,7 +213,7 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   say("inflating to the diastatic pressures in " +
       std::to_string(cfg.get_int("mech.reload_steps")) +
       " load steps (minutes on the coarse preset)");
-  solid.set_verbose(!quiet); // minutes of silence otherwise
+  solid.set_verbose(!quiet); // Newton lines: minutes of silence otherwise
   {
     RunFolder::Stage stage(run, "reload");
     const auto reload_start = std::chrono::steady_clock::now();
@@ -230,7 +230,6 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
         " Newton iterations");
     cost.reload_s = seconds_since(reload_start);
   }
-  solid.set_verbose(false);
   NewmarkOptions newmark;
   newmark.gamma = cfg.get_double("mech.newmark_gamma");
   newmark.beta = 0.25 * (newmark.gamma + 0.5) * (newmark.gamma + 0.5);
