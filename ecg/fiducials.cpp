@@ -69,14 +69,14 @@ BeatFiducials find_fiducials(const EcgRecord& b, int r_index) {
   f.qrs_onset = quiet_from(f.r_index, -1);
   f.qrs_offset = quiet_from(f.r_index, +1);
   f.qrs_duration_ms = (f.qrs_offset - f.qrs_onset) * ms;
-  const int pr_lo = std::max(0, f.qrs_onset - static_cast<int>(0.03 * fs));
-  const int pr_hi = std::max(pr_lo + 1, f.qrs_onset - static_cast<int>(0.01 * fs));
+  f.pr_begin = std::max(0, f.qrs_onset - static_cast<int>(0.03 * fs));
+  f.pr_end = std::max(f.pr_begin + 1, f.qrs_onset - static_cast<int>(0.01 * fs));
   const int t_lo = std::min(n - 1, f.qrs_offset + static_cast<int>(0.06 * fs));
   const int t_hi = std::min(n - 1, f.qrs_onset + static_cast<int>(0.6 * fs));
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (Eigen::Index c = 0; c < b.mV.cols(); ++c) {
     const Eigen::VectorXd x = b.mV.col(c);
-    std::vector<double> pr(x.data() + pr_lo, x.data() + pr_hi);
+    std::vector<double> pr(x.data() + f.pr_begin, x.data() + f.pr_end);
     const double base = median(pr);
     f.baseline_mV.push_back(base);
     f.r_amplitude_mV.push_back(

@@ -12,6 +12,7 @@ namespace beatfield::ecg {
 // onset). Per-lead values are NaN where the T wave is flatter than 0.05 mV.
 struct BeatFiducials {
   int r_index = 0, qrs_onset = 0, qrs_offset = 0;
+  int pr_begin = 0, pr_end = 1; // the baseline segment [pr_begin, pr_end)
   double qrs_duration_ms = 0;
   std::vector<double> baseline_mV, r_amplitude_mV, t_amplitude_mV;
   std::vector<double> t_peak_ms, t_end_ms, qt_ms; // times from the beat start; QT from QRS onset

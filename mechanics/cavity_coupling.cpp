@@ -1,9 +1,8 @@
 #include "mechanics/cavity_coupling.hpp"
 
-#include "core/stopwatch.hpp"
-
 #include "core/error.hpp"
 #include "core/stiff_ode.hpp"
+#include "core/stopwatch.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>

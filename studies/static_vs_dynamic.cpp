@@ -17,12 +17,21 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <utility>
 
 namespace beatfield {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 const char* const kWaves[] = {"p", "qrs", "t"};
+const char* const kWaveTitles[] = {"P wave", "QRS", "T wave"};
+
+// Samples shown and compared per wave: its window, the T wave from the QRS offset through the
+// end of its tangent search.
+std::pair<int, int> compared_samples(const ecg::WaveWindows& w, int wave) {
+  if (wave == ecg::kT) return {w.hi[ecg::kQrs], w.search_end[ecg::kT]};
+  return {w.lo[wave], w.hi[wave]};
+}
 
 double pct(double value, double reference) {
   return 100 * (value - reference) / std::abs(reference);
@@ -31,17 +40,15 @@ double pct(double value, double reference) {
 // T-wave amplitude per body-surface node (signed largest deviation from the node's PR-segment
 // median, in the dynamic T window).
 Eigen::VectorXd t_amplitude_map(const Eigen::MatrixXd& bspm, const ecg::WaveWindows& w,
-                                const ecg::BeatFiducials& f, double fs) {
-  const int pr_lo = std::max(0, f.qrs_onset - static_cast<int>(0.03 * fs)),
-            pr_hi = std::max(pr_lo + 1, f.qrs_onset - static_cast<int>(0.01 * fs));
+                                const ecg::BeatFiducials& f) {
   Eigen::VectorXd amp(bspm.rows());
   for (Eigen::Index i = 0; i < bspm.rows(); ++i) {
     std::vector<double> pr;
-    for (int k = pr_lo; k < pr_hi && k < bspm.cols(); ++k) pr.push_back(bspm(i, k));
+    for (int k = f.pr_begin; k < f.pr_end && k < bspm.cols(); ++k) pr.push_back(bspm(i, k));
     std::nth_element(pr.begin(), pr.begin() + pr.size() / 2, pr.end());
     const double base = pr.empty() ? 0 : pr[pr.size() / 2];
     double best = 0;
-    for (int k = w.lo[2]; k <= w.hi[2] && k < bspm.cols(); ++k)
+    for (int k = w.lo[ecg::kT]; k <= w.hi[ecg::kT] && k < bspm.cols(); ++k)
       if (std::abs(bspm(i, k) - base) > std::abs(best)) best = bspm(i, k) - base;
     amp[i] = best;
   }
@@ -61,7 +68,6 @@ void write_tables(const std::vector<Configuration>& c, const ecg::WaveWindows& w
   amp << "wave,lead,configuration,amplitude_mv,difference_mv,difference_pct\n";
   end << "wave,lead,configuration,end_ms,difference_ms\n";
   rms << "wave,lead,configuration,rms_difference_mv\n";
-  const char* wave_title[] = {"P wave", "QRS", "T wave"};
   const char* end_origin[] = {"from the sinus node stimulus",
                               "from the earliest ventricular activation",
                               "from the earliest ventricular activation"};
@@ -72,7 +78,7 @@ void write_tables(const std::vector<Configuration>& c, const ecg::WaveWindows& w
   nlohmann::json metrics;
   char buf[160];
   for (int v = 0; v < 3; ++v) {
-    md << "\n## " << wave_title[v] << " amplitude (mV; differences against dynamic)\n\n| lead | "
+    md << "\n## " << kWaveTitles[v] << " amplitude (mV; differences against dynamic)\n\n| lead | "
        << "dynamic |";
     for (size_t s = 1; s < c.size(); ++s) md << ' ' << c[s].name << " | diff | % |";
     md << "\n|---|---|";
@@ -99,7 +105,7 @@ void write_tables(const std::vector<Configuration>& c, const ecg::WaveWindows& w
       }
       md << '\n';
     }
-    md << "\n## " << wave_title[v] << " end (ms " << end_origin[v]
+    md << "\n## " << kWaveTitles[v] << " end (ms " << end_origin[v]
        << "; tangent method; differences against dynamic)\n\n| lead | dynamic |";
     for (size_t s = 1; s < c.size(); ++s) md << ' ' << c[s].name << " | diff |";
     md << "\n|---|---|";
@@ -120,12 +126,12 @@ void write_tables(const std::vector<Configuration>& c, const ecg::WaveWindows& w
       }
       md << '\n';
     }
-    md << "\n## " << wave_title[v] << ": RMS difference against dynamic (mV)\n\n| lead |";
+    md << "\n## " << kWaveTitles[v] << ": RMS difference against dynamic (mV)\n\n| lead |";
     for (size_t s = 1; s < c.size(); ++s) md << ' ' << c[s].name << " |";
     md << "\n|---|";
     for (size_t s = 1; s < c.size(); ++s) md << "---|";
     md << '\n';
-    const int lo = v == 2 ? w.hi[1] : w.lo[v], hi = v == 2 ? w.search_end[2] : w.hi[v];
+    const auto [lo, hi] = compared_samples(w, v);
     for (int lead = 0; lead < 12; ++lead) {
       const std::string& name = ecg::kTwelveLeads[static_cast<size_t>(lead)];
       md << "| " << name << " |";
@@ -147,11 +153,10 @@ void write_overlays(const std::vector<Configuration>& c, const ecg::WaveWindows&
                     const VolumeCurve& curve, RunFolder& run) {
   const double ms = 1000.0 / c[0].leads.fs_hz;
   const char* files[] = {"overlay_p.png", "overlay_qrs.png", "overlay_t.png"};
-  const char* titles[] = {"P wave", "QRS", "T wave"};
   const std::vector<std::string> phases = {"atrial_contraction", "isovolumic_contraction",
                                            "ejection", "isovolumic_relaxation", "filling"};
   for (int v = 0; v < 3; ++v) {
-    const int lo = v == 2 ? w.hi[1] : w.lo[v], hi = v == 2 ? w.search_end[2] : w.hi[v];
+    const auto [lo, hi] = compared_samples(w, v);
     std::vector<ChartBand> bands;
     for (size_t k = 0; k + 1 < curve.t_ms.size(); ++k) {
       const double a = std::max(curve.t_ms[k], lo * ms), b = std::min(curve.t_ms[k + 1], hi * ms);
@@ -166,7 +171,8 @@ void write_overlays(const std::vector<Configuration>& c, const ecg::WaveWindows&
     std::vector<LineChart> panels;
     for (int lead = 0; lead < 12; ++lead) {
       LineChart p;
-      p.title = std::string(titles[v]) + ", lead " + ecg::kTwelveLeads[static_cast<size_t>(lead)];
+      p.title =
+          std::string(kWaveTitles[v]) + ", lead " + ecg::kTwelveLeads[static_cast<size_t>(lead)];
       p.x_label = "t (ms)", p.y_label = "mV", p.bands = bands;
       for (const Configuration& s : c) {
         ChartSeries line{s.name, {}, {}};
@@ -182,8 +188,8 @@ void write_overlays(const std::vector<Configuration>& c, const ecg::WaveWindows&
   std::vector<LineChart> tables;
   for (int v = 0; v < 3; ++v) {
     LineChart p;
-    p.title =
-        std::string(titles[v]) + " amplitude per lead (1-12: I, II, III, aVR, aVL, aVF, V1-V6)";
+    p.title = std::string(kWaveTitles[v]) +
+              " amplitude per lead (1-12: I, II, III, aVR, aVL, aVF, V1-V6)";
     p.x_label = "lead", p.y_label = "mV";
     for (const Configuration& s : c) {
       ChartSeries line{s.name, {}, {}};
@@ -201,14 +207,13 @@ void write_t_maps(const std::vector<Configuration>& c, const SurfaceMesh& body,
                   const data::HeartModel& model, RunFolder& run) {
   std::vector<ecg::MapMarker> markers;
   for (const auto& e : model.electrodes) markers.push_back({e.name, e.position_mm});
-  const double fs = c[0].leads.fs_hz;
-  const Eigen::VectorXd dyn = t_amplitude_map(c[0].bspm_mV, w, f, fs);
+  const Eigen::VectorXd dyn = t_amplitude_map(c[0].bspm_mV, w, f);
   const double range = dyn.cwiseAbs().maxCoeff();
   ecg::write_bspm_png(
       run.file("bspm_t_amplitude_dynamic.png"),
       ecg::draw_bspm(body, dyn, range, range / 10, markers, "T-wave amplitude, dynamic (mV)"));
   for (size_t s = 1; s < c.size(); ++s) {
-    const Eigen::VectorXd a = t_amplitude_map(c[s].bspm_mV, w, f, fs);
+    const Eigen::VectorXd a = t_amplitude_map(c[s].bspm_mV, w, f);
     Eigen::VectorXd d(a.size());
     for (Eigen::Index i = 0; i < a.size(); ++i)
       d[i] = std::abs(dyn[i]) < 0.5 ? kNaN : pct(a[i], dyn[i]);
@@ -292,7 +297,6 @@ void run_static_vs_dynamic(const Config& cfg, RunFolder& run, bool quiet,
     say("static " + f.name + ": the geometry at " + std::to_string(f.t_ms) + " ms");
     const Eigen::Matrix3Xd u = heart_frames.field(f.heart_frame, "displacement_mm");
     StaticVariant s = evaluate_static_variant(forward, conductor_motion(model, mapping, u), vm, f);
-    s.leads.fs_hz = configs[0].leads.fs_hz;
     ecg::write_ecg_csv(run.file("leads_" + f.name + ".csv"), s.leads);
     run.set_metric("frame_" + f.name + "_ms", f.t_ms);
     configs.push_back({f.name, std::move(s.leads), std::move(s.bspm_mV), {}});
