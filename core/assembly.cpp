@@ -1,6 +1,7 @@
 #include "core/assembly.hpp"
 
 #include <algorithm>
+#include <cstdint>
 
 namespace beatfield {
 
@@ -8,23 +9,32 @@ SparsityPattern::SparsityPattern(const IndexMatrix& cells, int num_nodes, int do
     : cells_(cells), num_nodes_(num_nodes), dofs_(dofs_per_node) {
   const int n = static_cast<int>(cells.rows());
   const int num_cells = static_cast<int>(cells.cols());
-  // Node adjacency: node j's column holds every node sharing a cell with it.
-  std::vector<std::vector<int>> columns(num_nodes);
+  // Node adjacency in one flat array: node j's segment holds the nodes of every cell of j, then
+  // each segment is sorted and made unique (in parallel; the segments are independent).
+  std::vector<size_t> start(static_cast<size_t>(num_nodes) + 1, 0);
+  for (int c = 0; c < num_cells; ++c)
+    for (int j = 0; j < n; ++j) start[cells(j, c) + 1] += n;
+  for (int j = 0; j < num_nodes; ++j) start[j + 1] += start[j];
+  std::vector<int> flat(start.back());
+  std::vector<size_t> fill(start.begin(), start.end() - 1);
   for (int c = 0; c < num_cells; ++c)
     for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) columns[cells(j, c)].push_back(cells(i, c));
-  outer_.assign(num_nodes + 1, 0);
+      for (int i = 0; i < n; ++i) flat[fill[cells(j, c)]++] = cells(i, c);
+  std::vector<int> unique_count(num_nodes);
+#pragma omp parallel for schedule(dynamic, 256)
   for (int j = 0; j < num_nodes; ++j) {
-    auto& col = columns[j];
-    std::sort(col.begin(), col.end());
-    col.erase(std::unique(col.begin(), col.end()), col.end());
-    outer_[j + 1] = outer_[j] + static_cast<int>(col.size());
+    int* b = flat.data() + start[j];
+    int* e = flat.data() + start[j + 1];
+    std::sort(b, e);
+    unique_count[j] = static_cast<int>(std::unique(b, e) - b);
   }
-  inner_.reserve(outer_.back());
-  for (auto& col : columns) {
-    inner_.insert(inner_.end(), col.begin(), col.end());
-    std::vector<int>().swap(col);
-  }
+  outer_.assign(num_nodes + 1, 0);
+  for (int j = 0; j < num_nodes; ++j) outer_[j + 1] = outer_[j] + unique_count[j];
+  inner_.resize(outer_.back());
+#pragma omp parallel for schedule(static)
+  for (int j = 0; j < num_nodes; ++j)
+    std::copy_n(flat.data() + start[j], unique_count[j], inner_.data() + outer_[j]);
+  std::vector<int>().swap(flat);
   rank_.resize(static_cast<size_t>(num_cells) * n * n);
 #pragma omp parallel for
   for (int c = 0; c < num_cells; ++c)
@@ -35,26 +45,31 @@ SparsityPattern::SparsityPattern(const IndexMatrix& cells, int num_nodes, int do
         rank_[(static_cast<size_t>(c) * n + j) * n + i] =
             static_cast<int>(std::lower_bound(begin, end, cells(i, c)) - begin);
     }
-  // Greedy colouring: each cell takes the first colour none of its nodes has yet.
-  std::vector<std::vector<bool>> node_has(num_nodes);
+  // Greedy colouring: each cell takes the first colour none of its nodes has yet. The colours a
+  // node has are bits of `words` 64-bit masks; when a cell finds none free, it starts over with
+  // twice the words.
   std::vector<int> colour(num_cells);
   int colours = 0;
-  for (int c = 0; c < num_cells; ++c) {
-    int k = 0;
-    for (;; ++k) {
-      bool free = true;
-      for (int j = 0; j < n && free; ++j) {
-        const auto& h = node_has[cells(j, c)];
-        free = !(k < static_cast<int>(h.size()) && h[k]);
+  for (int words = 1;; words *= 2) {
+    std::vector<uint64_t> taken(static_cast<size_t>(num_nodes) * words, 0);
+    bool enough = true;
+    colours = 0;
+    for (int c = 0; c < num_cells && enough; ++c) {
+      int k = -1;
+      for (int w = 0; w < words && k < 0; ++w) {
+        uint64_t used = 0;
+        for (int j = 0; j < n; ++j) used |= taken[static_cast<size_t>(cells(j, c)) * words + w];
+        if (~used) k = 64 * w + __builtin_ctzll(~used);
       }
-      if (free) break;
+      if (k < 0) {
+        enough = false;
+        break;
+      }
+      colour[c] = k, colours = std::max(colours, k + 1);
+      for (int j = 0; j < n; ++j)
+        taken[static_cast<size_t>(cells(j, c)) * words + k / 64] |= uint64_t{1} << (k % 64);
     }
-    colour[c] = k, colours = std::max(colours, k + 1);
-    for (int j = 0; j < n; ++j) {
-      auto& h = node_has[cells(j, c)];
-      if (static_cast<int>(h.size()) <= k) h.resize(k + 1, false);
-      h[k] = true;
-    }
+    if (enough) break;
   }
   colour_start_.assign(colours + 1, 0);
   for (int c = 0; c < num_cells; ++c) ++colour_start_[colour[c] + 1];

@@ -9,9 +9,14 @@
 
 namespace beatfield::ecg {
 
-ForwardSolver::ForwardSolver(const TetMesh& mesh, const CellTensor& sigma) : mesh_(mesh) {
+ForwardSolver::ForwardSolver(const TetMesh& mesh, const CellTensor& sigma)
+    : ForwardSolver(mesh, sigma, SparsityPattern(mesh.cells, mesh.num_points()),
+                    extract_labelled_faces(mesh)) {}
+
+ForwardSolver::ForwardSolver(const TetMesh& mesh, const CellTensor& sigma,
+                             const SparsityPattern& pattern, const LabelledFaces& faces)
+    : mesh_(mesh) {
   if (mesh.order() != 1) throw Error("the forward solver works on linear (P1) tets");
-  SparsityPattern pattern(mesh.cells, mesh.num_points());
   SparseMatrix K = pattern.zero_matrix();
   assemble_stiffness(mesh, pattern, sigma, K);
   // Ground node 0: its row and column become the identity (the right-hand side there is 0).
@@ -20,7 +25,6 @@ ForwardSolver::ForwardSolver(const TetMesh& mesh, const CellTensor& sigma) : mes
       if (it.row() == 0 || j == 0) it.valueRef() = (it.row() == j) ? 1.0 : 0.0;
   solver_ = make_linear_solver({"cholmod"});
   solver_->compute(K);
-  const LabelledFaces faces = extract_labelled_faces(mesh);
   std::map<int, double> area;
   for (int f = 0; f < faces.size(); ++f) {
     if (faces.neighbour_label[f] >= 0) continue;
@@ -85,8 +89,10 @@ Eigen::VectorXd ForwardSolver::currents_mV(const Eigen::VectorXd& current_A) con
   return phi.array() - mean;
 }
 
-VmSource::VmSource(const TetMesh& mesh, const CellTensor& sigma_i) {
-  SparsityPattern pattern(mesh.cells, mesh.num_points());
+VmSource::VmSource(const TetMesh& mesh, const CellTensor& sigma_i)
+    : VmSource(mesh, sigma_i, SparsityPattern(mesh.cells, mesh.num_points())) {}
+
+VmSource::VmSource(const TetMesh& mesh, const CellTensor& sigma_i, const SparsityPattern& pattern) {
   Ki_ = pattern.zero_matrix();
   assemble_stiffness(mesh, pattern, sigma_i, Ki_);
 }

@@ -1,6 +1,8 @@
 #pragma once
+#include "core/assembly.hpp"
 #include "core/fe_operators.hpp"
 #include "core/linear_solver.hpp"
+#include "core/surface.hpp"
 #include "core/tet_mesh.hpp"
 
 #include <Eigen/Core>
@@ -17,6 +19,10 @@ namespace beatfield::ecg {
 class ForwardSolver {
 public:
   ForwardSolver(const TetMesh& conductor, const CellTensor& sigma_S_per_m);
+  // The same with the conductor's pattern and labelled faces already built (a caller that needs
+  // them too builds them once).
+  ForwardSolver(const TetMesh& conductor, const CellTensor& sigma_S_per_m,
+                const SparsityPattern& pattern, const LabelledFaces& faces);
 
   // Potential (mV) at every node for current dipoles at x (mm) with moments p (A m).
   Eigen::VectorXd dipoles_mV(const std::vector<Eigen::Vector3d>& x_mm,
@@ -44,6 +50,8 @@ private:
 class VmSource {
 public:
   VmSource(const TetMesh& conductor, const CellTensor& sigma_i_S_per_m);
+  VmSource(const TetMesh& conductor, const CellTensor& sigma_i_S_per_m,
+           const SparsityPattern& pattern);
   Eigen::VectorXd currents_A(const Eigen::VectorXd& vm_mV) const { return -1e-6 * (Ki_ * vm_mV); }
 
 private:

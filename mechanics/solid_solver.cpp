@@ -758,8 +758,15 @@ NewtonReport SolidSolver::newmark_step(double dt, const Eigen::VectorXd* guess,
     if (with_matrix) values(e.tangent) += c0 * values(mass_) + c1 * values(damping_);
     return true;
   };
-  if (guess) u_ = *guess;
-  const NewtonReport rep = newton(eval, coupling, p_kPa);
+  // Without a guess Newton starts from the constant-acceleration extrapolation, whose residual is
+  // second order in dt, smaller than that of the last state (first order); from the last state
+  // when the extrapolation inverts an element.
+  u_ = guess ? *guess : Eigen::VectorXd(u_n + dt * v_ + 0.5 * dt * dt * a_);
+  NewtonReport rep = newton(eval, coupling, p_kPa);
+  if (!rep.converged && !guess && rep.iterations == 0) {
+    u_ = u_n;
+    rep = newton(eval, coupling, p_kPa);
+  }
   if (!rep.converged) {
     u_ = u_n;
     return rep;

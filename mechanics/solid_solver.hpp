@@ -121,7 +121,8 @@ public:
   void start_dynamics(const NewmarkOptions& options, const Eigen::VectorXd& velocity = {});
   // One Newmark step; on failure the state is left as it was (the caller may retry with dt/2).
   // Newton starts from `guess` (the end state of an earlier solve of the same step under other
-  // loads) or else from the current displacement. The damping matrix is that of the step's
+  // loads) or else from the constant-acceleration extrapolation of the current state (the current
+  // displacement if that inverts an element). The damping matrix is that of the step's
   // start, the same for every solve of the step.
   NewtonReport advance(double dt_ms, const Eigen::VectorXd* guess = nullptr);
   // One Newmark step with the coupled surfaces' pressures unknown: p_kPa holds the initial guess

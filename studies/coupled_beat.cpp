@@ -204,7 +204,8 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   NewtonOptions newton;
   newton.linear_solver = cfg.get_string("mech.linear_solver");
   newton.max_krylov_iterations = cfg.get_int("mech.gmres_max_iterations");
-  newton.absolute_tolerance = 1e-5, newton.relative_tolerance = 1e-6;
+  newton.absolute_tolerance = cfg.get_double("mech.newton_tolerance_mN");
+  newton.relative_tolerance = 1e-6;
   SolidSolver solid(h.problem, newton);
   say("heart solid: " + std::to_string(h.problem.mesh.num_cells()) + " P2 tets, " +
       std::to_string(solid.num_dofs()) + " unknowns");

@@ -101,6 +101,11 @@ const Schema& study_schema() {
                          {"umfpack", "umfpack-gmres", "block", "symmetric"},
                          "linear solver of the heart's Newton iterations (umfpack-gmres: GMRES "
                          "preconditioned by an earlier LU, refactorized when it slows down)"));
+    s.add(number_setting("mech.newton_tolerance_mN", 1e-2, "mN", 1e-12, 1e3,
+                         "Newton of the heart stops when the residual norm is below this (or 1e-6 "
+                         "of its first value); through the step's tangent (mass / (beta dt^2) and "
+                         "Rayleigh damping, above 10 mN/mm per node for dt <= 2 ms) that is a "
+                         "displacement error below 1e-3 mm"));
     s.add(integer_setting("mech.gmres_max_iterations", 40, 2, 1000,
                           "umfpack-gmres and block: GMRES iteration cap; a quarter of it used "
                           "makes the next Newton iteration refactorize"));

@@ -73,9 +73,12 @@ TorsoForward::TorsoForward(const data::HeartModel& model, const TetMesh& m,
       bulk[c] = it->second * Eigen::Matrix3d::Identity();
     }
   }
-  solver_ = std::make_unique<ecg::ForwardSolver>(m, [&bulk](int c) { return bulk[c]; });
-  source_ = std::make_unique<ecg::VmSource>(m, [&intra](int c) { return intra[c]; });
+  const SparsityPattern pattern(m.cells, m.num_points());
   const LabelledFaces faces = extract_labelled_faces(m);
+  solver_ = std::make_unique<ecg::ForwardSolver>(
+      m, [&bulk](int c) { return bulk[c]; }, pattern, faces);
+  source_ = std::make_unique<ecg::VmSource>(
+      m, [&intra](int c) { return intra[c]; }, pattern);
   std::vector<int> outer;
   for (int f = 0; f < faces.size(); ++f)
     if (faces.neighbour_label[f] == -1) outer.push_back(f);
