@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <exception>
 #include <vector>
 
 namespace beatfield {
@@ -38,6 +39,7 @@ public:
   template <class ElementMatrix> void assemble(SparseMatrix& A, ElementMatrix&& element) const {
     std::fill(A.valuePtr(), A.valuePtr() + A.nonZeros(), 0.0);
     const int n = static_cast<int>(cells_.rows()) * dofs_;
+    std::exception_ptr error; // an exception may not leave a parallel region: rethrown after it
 #pragma omp parallel
     {
       Eigen::MatrixXd Ke(n, n);
@@ -45,12 +47,18 @@ public:
 #pragma omp for schedule(static)
         for (int i = colour_start_[k]; i < colour_start_[k + 1]; ++i) {
           const int c = coloured_[static_cast<size_t>(i)];
-          Ke.setZero();
-          element(c, Ke);
-          add_exclusive(A, c, Ke);
+          try {
+            Ke.setZero();
+            element(c, Ke);
+            add_exclusive(A, c, Ke);
+          } catch (...) {
+#pragma omp critical(beatfield_assembly_error)
+            if (!error) error = std::current_exception();
+          }
         }
       }
     }
+    if (error) std::rethrow_exception(error);
   }
 
 private:

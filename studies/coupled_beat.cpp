@@ -133,7 +133,11 @@ public:
     forward_.move(m.displacement_mm, &m.fibre_frame);
     const MovingTorsoForward::Cost& c = forward_.last_cost();
     remesh_s_ += c.remesh_s, setup_s_ += c.move_s + c.setup_s;
+    untangled_nodes_ = std::max(untangled_nodes_, c.untangle.nodes_changed);
+    untangle_change_mm_ = std::max(untangle_change_mm_, c.untangle.max_change_mm);
+    const auto solve_start = std::chrono::steady_clock::now();
     const TorsoForward::Frame f = forward_.solve(vm);
+    solve_s_ += seconds_since(solve_start);
     const int k = static_cast<int>(leads_.mV.rows());
     leads_.mV.conservativeResize(k + 1, 12);
     leads_.mV.row(k) = ecg::twelve_leads(f.electrodes_mV).transpose();
@@ -150,8 +154,12 @@ public:
     write_bspm_figures(cfg, forward_.body_surface(), frames_, 1000.0 / leads_.fs_hz, model_, run);
     run.add_stage_time("layer_remesh", remesh_s_);
     run.add_stage_time("forward_setup", setup_s_);
+    run.add_stage_time("forward_solve", solve_s_);
     run.set_metrics({{"remesh_s_per_frame", remesh_s_ / leads_.mV.rows()},
                      {"forward_setup_s_per_frame", setup_s_ / leads_.mV.rows()},
+                     {"forward_solve_s_per_frame", solve_s_ / leads_.mV.rows()},
+                     {"untangled_nodes_max", untangled_nodes_},
+                     {"untangle_max_change_mm", untangle_change_mm_},
                      {"lead_II_max_mV", leads_.mV.col(1).maxCoeff()}});
   }
 
@@ -165,7 +173,9 @@ private:
   ecg::EcgRecord leads_;
   Eigen::MatrixXd frames_;
   std::filesystem::path partial_leads_;
-  double remesh_s_ = 0, setup_s_ = 0;
+  double remesh_s_ = 0, setup_s_ = 0, solve_s_ = 0;
+  int untangled_nodes_ = 0;       // most nodes repaired in one frame
+  double untangle_change_mm_ = 0; // largest displacement replaced
 };
 
 } // namespace

@@ -24,6 +24,10 @@ MovingTorsoForward::MovingTorsoForward(const data::HeartModel& model, const Conf
   for (int c = 0; c < m.num_cells(); ++c)
     if (data::is_myocardium(m.labels[c]))
       for (int k = 0; k < 4; ++k) myocardium_node_[m.cells(k, c)] = 1;
+  heart_node_.assign(m.num_points(), 0);
+  for (int c = 0; c < m.num_cells(); ++c)
+    if (data::is_heart(m.labels[c]))
+      for (int k = 0; k < 4; ++k) heart_node_[m.cells(k, c)] = 1;
   passive_ = submesh(
       m, [](int l) { return data::is_heart(l) && !data::is_myocardium(l); }, &passive_node_);
   for (int i = 0; i < passive_.num_points(); ++i)
@@ -38,18 +42,20 @@ void MovingTorsoForward::move(const Eigen::Matrix3Xd& u, const FieldMap* fibre_f
     throw Error("moving conductor: " + std::to_string(u.cols()) + " displacements for " +
                 std::to_string(m.num_points()) + " conductor nodes");
   auto start = std::chrono::steady_clock::now();
-  Eigen::Matrix3Xd x = m.points;
+  Eigen::Matrix3Xd d = Eigen::Matrix3Xd::Zero(3, m.num_points());
   for (int i = 0; i < m.num_points(); ++i)
-    if (myocardium_node_[i]) x.col(i) += u.col(i);
+    if (myocardium_node_[i]) d.col(i) = u.col(i);
   if (passive_.num_points() > 0) {
     Eigen::MatrixXd fixed(3, static_cast<Eigen::Index>(passive_fixed_.size()));
     for (size_t k = 0; k < passive_fixed_.size(); ++k)
       fixed.col(k) = u.col(passive_node_[passive_fixed_[k]]);
     const Eigen::MatrixXd up = harmonic_extension(passive_, passive_fixed_, fixed);
     for (int i = 0; i < passive_.num_points(); ++i)
-      if (!myocardium_node_[passive_node_[i]]) x.col(passive_node_[i]) += up.col(i);
+      if (!myocardium_node_[passive_node_[i]]) d.col(passive_node_[i]) = up.col(i);
   }
   cost_ = {};
+  cost_.untangle = untangle_displacement(m, remesher_.kept_cells(), heart_node_, d);
+  const Eigen::Matrix3Xd x = m.points + d;
   cost_.move_s = seconds_since(start);
   // The new conductor and its solver are built before the current ones are replaced: on failure
   // the last stays valid.

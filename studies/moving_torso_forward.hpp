@@ -1,4 +1,5 @@
 #pragma once
+#include "core/untangle.hpp"
 #include "studies/torso_forward.hpp"
 #include "torso/layer_remesher.hpp"
 
@@ -19,6 +20,7 @@ public:
 
   struct Cost {
     double move_s = 0, remesh_s = 0, setup_s = 0; // extension; TetGen + checks; FE + CHOLMOD
+    UntangleReport untangle;                      // flipped slivers repaired in the moved heart
     torso::LayerRemeshReport layer;
   };
   // `myocardium_displacement_mm` (3 x conductor nodes) is read at the myocardium's nodes;
@@ -43,6 +45,7 @@ private:
   torso::LayerRemesher remesher_;
   std::vector<int> ep_to_conductor_;  // into remeshed conductors
   std::vector<char> myocardium_node_; // conductor nodes of myocardium cells
+  std::vector<char> heart_node_;      // of heart cells: the nodes that move
   TetMesh passive_;                   // the rest of the heart, with its conductor nodes
   std::vector<int> passive_node_, passive_fixed_;
   std::unique_ptr<TetMesh> conductor_;

@@ -1,0 +1,111 @@
+#include "core/untangle.hpp"
+
+#include "core/error.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <map>
+#include <set>
+
+namespace beatfield {
+namespace {
+
+double straight_volume(const Eigen::Matrix3Xd& x, const IndexMatrix& cells, int c) {
+  const Eigen::Vector3d p0 = x.col(cells(0, c));
+  return (x.col(cells(1, c)) - p0).dot((x.col(cells(2, c)) - p0).cross(x.col(cells(3, c)) - p0)) /
+         6.0;
+}
+
+} // namespace
+
+UntangleReport untangle_displacement(const TetMesh& mesh, const std::vector<int>& checked,
+                                     const std::vector<char>& movable, Eigen::Matrix3Xd& u,
+                                     double min_volume_ratio, int max_sweeps) {
+  UntangleReport rep;
+  const int n = static_cast<int>(checked.size());
+  std::vector<double> reference(n);
+  std::vector<char> flat(n, 0);
+  const Eigen::Matrix3Xd x0 = mesh.points;
+  Eigen::Matrix3Xd x = x0 + u;
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < n; ++k) {
+    reference[k] = straight_volume(x0, mesh.cells, checked[k]);
+    flat[k] = straight_volume(x, mesh.cells, checked[k]) < min_volume_ratio * reference[k];
+  }
+  std::vector<int> bad;
+  for (int k = 0; k < n; ++k)
+    if (flat[k]) bad.push_back(k);
+  if (bad.empty()) return rep;
+
+  // Checked cells of each node (only now: most moves flip nothing).
+  std::vector<int> start(mesh.num_points() + 1, 0), cells_of(4 * static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k)
+    for (int v = 0; v < 4; ++v) ++start[mesh.cells(v, checked[k]) + 1];
+  for (int i = 0; i < mesh.num_points(); ++i) start[i + 1] += start[i];
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (int k = 0; k < n; ++k)
+    for (int v = 0; v < 4; ++v) cells_of[fill[mesh.cells(v, checked[k])]++] = k;
+
+  // The affine fit of node i's neighbours evaluated at i.
+  auto fitted = [&](int i) {
+    std::set<int> neighbours;
+    for (int j = start[i]; j < start[i + 1]; ++j)
+      for (int v = 0; v < 4; ++v) neighbours.insert(mesh.cells(v, checked[cells_of[j]]));
+    neighbours.erase(i);
+    // u_j ~ b + A (x_j - x_i) over the neighbours j; the value at x_i is b.
+    Eigen::MatrixXd design(static_cast<Eigen::Index>(neighbours.size()), 4);
+    Eigen::MatrixXd values(design.rows(), 3);
+    Eigen::Index r = 0;
+    for (int j : neighbours) {
+      design(r, 0) = 1;
+      design.row(r).tail<3>() = (x0.col(j) - x0.col(i)).transpose();
+      values.row(r++) = u.col(j).transpose();
+    }
+    const auto qr = design.colPivHouseholderQr();
+    return qr.rank() == 4 ? Eigen::Vector3d(qr.solve(values).row(0))
+                          : Eigen::Vector3d(values.colwise().mean());
+  };
+  std::set<int> changed_ever;
+  for (; !bad.empty() && rep.sweeps < max_sweeps; ++rep.sweeps) {
+    // Per flat cell, the movable vertex farthest from its neighbours' fit: the outlier, not the
+    // vertices whose fits it spoils.
+    std::map<int, Eigen::Vector3d> fit;
+    std::map<int, Eigen::Vector3d> updates;
+    for (int k : bad) {
+      int worst = -1;
+      double deviation = -1;
+      for (int v = 0; v < 4; ++v) {
+        const int i = mesh.cells(v, checked[k]);
+        if (!movable[i]) continue;
+        if (!fit.count(i)) fit[i] = fitted(i);
+        if ((fit[i] - u.col(i)).norm() > deviation)
+          deviation = (fit[i] - u.col(i)).norm(), worst = i;
+      }
+      if (worst >= 0) updates[worst] = fit[worst];
+    }
+    if (updates.empty()) break;
+    std::set<int> touched(bad.begin(), bad.end());
+    for (const auto& [i, b] : updates) {
+      rep.max_change_mm = std::max(rep.max_change_mm, (b - u.col(i)).norm());
+      u.col(i) = b, x.col(i) = x0.col(i) + b;
+      changed_ever.insert(i);
+      for (int j = start[i]; j < start[i + 1]; ++j) touched.insert(cells_of[j]);
+    }
+    bad.clear();
+    for (int k : touched)
+      if (straight_volume(x, mesh.cells, checked[k]) < min_volume_ratio * reference[k])
+        bad.push_back(k);
+  }
+  rep.nodes_changed = static_cast<int>(changed_ever.size());
+  if (!bad.empty()) {
+    const int c = checked[bad.front()];
+    throw Error("untangling: cell " + std::to_string(c) + " (label " +
+                std::to_string(mesh.labels[c]) + ") keeps " +
+                std::to_string(100 * straight_volume(x, mesh.cells, c) / reference[bad.front()]) +
+                "% of its volume after " + std::to_string(rep.sweeps) +
+                " sweeps of locally affine smoothing");
+  }
+  return rep;
+}
+
+} // namespace beatfield

@@ -1,0 +1,26 @@
+#pragma once
+#include "core/tet_mesh.hpp"
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace beatfield {
+
+struct UntangleReport {
+  int sweeps = 0;           // passes that changed something
+  int nodes_changed = 0;    // distinct nodes whose displacement was replaced
+  double max_change_mm = 0; // largest replacement
+};
+
+// A displacement interpolated from another mesh (coarser, or meeting this one only near its
+// boundary) can flip slivers of a fine P1 mesh that no smooth motion would flip. Where a checked
+// cell's moved volume falls below `min_volume_ratio` of its reference volume, the displacement of
+// its movable vertices is replaced by the value at the vertex of the least-squares affine fit to
+// their neighbours' displacements (exact for affine motions, and an affine motion with det F > 0
+// keeps every cell's orientation), sweep after sweep. Error naming the cell and its label when
+// cells stay flat after `max_sweeps`.
+UntangleReport untangle_displacement(const TetMesh& mesh, const std::vector<int>& checked_cells,
+                                     const std::vector<char>& movable, Eigen::Matrix3Xd& u_mm,
+                                     double min_volume_ratio = 0.02, int max_sweeps = 30);
+
+} // namespace beatfield
