@@ -12,10 +12,15 @@ namespace beatfield::mechanics {
 
 CavityCirculationCoupling::CavityCirculationCoupling(SolidSolver& solid,
                                                      std::vector<FeChamber> chambers,
-                                                     ClosedLoopCirculation loop, double t0)
+                                                     ClosedLoopCirculation loop, double t0,
+                                                     std::vector<double> initial_state)
     : solid_(solid), chambers_(std::move(chambers)), loop_(std::move(loop)), t_(t0) {
   if (chambers_.empty()) throw Error("cavity coupling: no finite-element chamber");
-  y_ = loop_.initial_state();
+  y_ = initial_state.empty() ? loop_.initial_state() : std::move(initial_state);
+  if (y_.size() != ClosedLoopCirculation::kNumStates)
+    throw Error("cavity coupling: the circulation's initial state has " +
+                std::to_string(y_.size()) + " values, not " +
+                std::to_string(ClosedLoopCirculation::kNumStates));
   const std::vector<double> v = fe_volumes();
   p_.resize(chambers_.size());
   for (size_t k = 0; k < chambers_.size(); ++k) {

@@ -25,7 +25,8 @@ struct FeChamber {
 class CavityCirculationCoupling {
 public:
   CavityCirculationCoupling(SolidSolver& solid, std::vector<FeChamber> chambers,
-                            ClosedLoopCirculation loop, double t0_ms = 0);
+                            ClosedLoopCirculation loop, double t0_ms = 0,
+                            std::vector<double> initial_state = {}); // 0D; published if empty
   struct StepReport {
     bool converged = false;
     int iterations = 0;            // Newton iterations of the coupled step

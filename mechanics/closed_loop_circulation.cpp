@@ -39,10 +39,11 @@ std::vector<double> ClosedLoopCirculation::initial_state() const {
 ClosedLoopCirculation::ValveFlows ClosedLoopCirculation::valve_flows(const double* y,
                                                                      const Pressures& c) const {
   // Smooth diode: log10 R moves from open to closed as the downstream pressure exceeds the
-  // upstream one, through a Heaviside smoothed over about 0.01 mmHg (Regazzoni et al. 2022).
+  // upstream one, through an arctan Heaviside (Regazzoni et al. 2022) of valve_transition_mmHg.
   const double lo = std::log10(p_.valve_open * 1e3), hi = std::log10(p_.valve_closed * 1e3);
+  const double scale = std::numbers::pi / 2 / p_.valve_transition_mmHg;
   auto flow = [&](double up, double down) {
-    const double h = std::atan(std::numbers::pi / 2 * (down - up) * 200) / std::numbers::pi + 0.5;
+    const double h = std::atan(scale * (down - up)) / std::numbers::pi + 0.5;
     return (up - down) / std::pow(10.0, lo + (hi - lo) * h); // mL/ms
   };
   return {flow(c[LA], c[LV]), flow(c[LV], y[PSysAr]), flow(c[RA], c[RV]), flow(c[RV], y[PPulAr])};

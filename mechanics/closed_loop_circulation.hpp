@@ -29,6 +29,10 @@ struct CirculationParams {
   ElastanceChamber la{0.07, 0.09, 4, 0.80, 0.17, 0.17}, lv{2.75, 0.08, 5, 0.0, 0.34, 0.17},
       ra{0.06, 0.07, 4, 0.80, 0.17, 0.17}, rv{0.45, 0.05, 10, 0.0, 0.34, 0.17};
   double valve_open = 0.0075, valve_closed = 75006.2; // mmHg s/mL
+  // Pressure difference over which log10 R moves 82% of the way (arctan Heaviside). Ours: 20 times
+  // Regazzoni et al.'s 0.005 mmHg, which switches an AV valve within the 1e-4 mmHg that a coupled
+  // FE step resolves and makes its Newton chatter at diastasis (pressures equal across the valve).
+  double valve_transition_mmHg = 0.1;
   Compartment sys_ar{0.9, 1.2, 5e-3}, sys_ven{0.26, 60, 5e-4}, pul_ar{0.05, 4, 5e-4},
       pul_ven{0.03, 16, 5e-4};
 };

@@ -116,4 +116,18 @@ ElastanceLoopRun run_elastance_loop(const ClosedLoopCirculation& loop, int max_b
   return run;
 }
 
+std::vector<double> periodic_state(const ClosedLoopCirculation& loop, double phase_ms,
+                                   int max_beats, double tolerance) {
+  const ElastanceLoopRun run = run_elastance_loop(loop, max_beats, tolerance, 10.0);
+  if (!run.converged)
+    throw Error("circulation: the 0D loop is not periodic after " + std::to_string(max_beats) +
+                " beats");
+  if (phase_ms <= 0) return run.final_state;
+  StiffOde ode(
+      [&](double t, const double* y, double* d) { loop.rhs(y, loop.elastance_pressures(y, t), d); },
+      run.final_state, 0.0, 1e-9, 1e-9, 1.0);
+  ode.advance_to(phase_ms);
+  return std::vector<double>(ode.state(), ode.state() + ClosedLoopCirculation::kNumStates);
+}
+
 } // namespace beatfield::mechanics

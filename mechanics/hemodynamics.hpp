@@ -52,4 +52,11 @@ struct ElastanceLoopRun {
 ElastanceLoopRun run_elastance_loop(const ClosedLoopCirculation& loop, int max_beats,
                                     double tolerance, double sample_ms = 1.0);
 
+// The 0D elastance loop's periodic state (run to `tolerance` as run_elastance_loop) at phase_ms
+// into its cycle: a start for a coupled beat whose compartments are filled as in a steady rhythm
+// (the published initial state, venous pressures 23-24 mmHg against atria of 5-8, floods the
+// atria in the first 20 ms).
+std::vector<double> periodic_state(const ClosedLoopCirculation& loop, double phase_ms,
+                                   int max_beats = 60, double tolerance = 1e-4);
+
 } // namespace beatfield::mechanics

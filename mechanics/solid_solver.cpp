@@ -41,6 +41,7 @@ SolidSolver::SolidSolver(SolidProblem problem, NewtonOptions options)
   frame_.resize(size_t(nc) * nq_);
   pressure_shape_.resize(nq_);
   cell_material_.resize(nc);
+  node_label_.assign(mesh.num_points(), -1);
   std::vector<Eigen::Matrix<double, 10, 3>> ref_grad(nq_);
   std::vector<Eigen::Matrix<double, 10, 1>> ref_shape(nq_);
   for (int q = 0; q < nq_; ++q) {
@@ -54,6 +55,7 @@ SolidSolver::SolidSolver(SolidProblem problem, NewtonOptions options)
       throw Error("mechanics: no material for label " + std::to_string(mesh.labels[c]) + " (cell " +
                   std::to_string(c) + ")");
     cell_material_[c] = &m->second;
+    for (int a = 0; a < 10; ++a) node_label_[mesh.cells(a, c)] = mesh.labels[c];
     Eigen::Matrix<double, 3, 10> X;
     for (int a = 0; a < 10; ++a) X.col(a) = mesh.points.col(mesh.cells(a, c));
     for (int q = 0; q < nq_; ++q) {
@@ -389,10 +391,17 @@ NewtonReport SolidSolver::newton(const EvaluationFunction& eval, const VolumeCou
     rep.iterations = it;
     rep.residual_norm = ev.residual.norm();
     if (options_.verbose) {
-      std::fprintf(stderr, "  newton %d: |r| = %.3e mN", it, rep.residual_norm);
-      if (coupling)
-        std::fprintf(stderr, ", |V - V_target| = %.3e mm^3",
-                     ev.volume_residual.cwiseAbs().maxCoeff());
+      Eigen::Index worst = 0;
+      ev.residual.cwiseAbs().maxCoeff(&worst);
+      const int node = static_cast<int>(worst) / kSolidDofs;
+      std::fprintf(stderr, "  newton %d: |r| = %.3e mN (largest at node %d, label %d)", it,
+                   rep.residual_norm, node, node_label_[node]);
+      if (coupling) {
+        std::fprintf(stderr,
+                     ", |V - V_target| = %.3e mm^3, p =", ev.volume_residual.cwiseAbs().maxCoeff());
+        for (int k = 0; k < m; ++k) std::fprintf(stderr, " %.4f", p[k]);
+        std::fprintf(stderr, " kPa");
+      }
       std::fprintf(stderr, "\n");
     }
     if (r <= 1) {

@@ -176,6 +176,7 @@ private:
   std::vector<Eigen::Matrix3d> frame_;                 // per Gauss point
   std::vector<Eigen::Vector4d> pressure_shape_;        // P1 shape values per Gauss point
   std::vector<const RegionMaterial*> cell_material_;
+  std::vector<int> node_label_;    // a label of a cell of each node, for diagnostics
   Eigen::VectorXd active_tension_; // per Gauss point (kPa)
   std::vector<double> pressure_kPa_;
   std::vector<Eigen::Matrix3Xd> prescribed_;

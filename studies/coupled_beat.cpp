@@ -178,6 +178,21 @@ private:
   double untangle_change_mm_ = 0; // largest displacement replaced
 };
 
+// The 0D state the beat starts from: the elastance loop's periodic state where its atria start
+// to contract (end-diastasis, which the sinus stimulus at t = 0 begins), with the venous
+// pressures moved by the FE atria's difference from the 0D atria so that the venous return keeps
+// its periodic value.
+std::vector<double> beat_start_circulation(const mechanics::ClosedLoopCirculation& loop) {
+  using C = mechanics::ClosedLoopCirculation;
+  const auto& p = loop.params();
+  const double phase = p.la.contraction_start * p.period_ms;
+  std::vector<double> y = mechanics::periodic_state(loop, phase);
+  const C::Pressures zero_d = loop.elastance_pressures(y.data(), phase);
+  y[C::PPulVen] += kDiastaticPressures_mmHg[2] - zero_d[C::LA];
+  y[C::PSysVen] += kDiastaticPressures_mmHg[3] - zero_d[C::RA];
+  return y;
+}
+
 } // namespace
 
 CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, bool with_torso) {
@@ -248,8 +263,9 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
 
   mechanics::CirculationParams params;
   params.period_ms = cfg.get_double("beat.cycle_length_ms");
-  mechanics::CavityCirculationCoupling coupling(solid, h.chambers,
-                                                mechanics::ClosedLoopCirculation(params));
+  const mechanics::ClosedLoopCirculation loop(params);
+  mechanics::CavityCirculationCoupling coupling(solid, h.chambers, loop, 0,
+                                                beat_start_circulation(loop));
   const ElectromechanicalMapping mapping(model.ep, h.problem.mesh, solid.gauss_point_positions(),
                                          solid.gauss_points_per_cell());
   run.set_metric("ep_outside_mechanics_mm", mapping.max_ep_outside_mm());
@@ -340,10 +356,13 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     if (!quiet) // a line per step: on the built-in heart a step takes seconds to minutes
       std::fprintf(stderr,
                    "coupled beat %.1f ms: %d Newton iterations, %d cuts; EP %.1f s, tension "
-                   "%.1f s, mechanics %.1f s, circulation %.2f s; LV %.1f mL at %.1f mmHg\n",
+                   "%.1f s, mechanics %.1f s, circulation %.2f s; LV %.1f mL at %.1f mmHg; "
+                   "tension up to %.1f kPa, fibre stretch %.3f-%.3f\n",
                    t, r.newton_iterations, r.cuts, r.ep_s, r.tension_s, r.mechanics_s,
                    r.circulation_s, samples.back().volume_mL[mechanics::ClosedLoopCirculation::LV],
-                   samples.back().pressure_mmHg[mechanics::ClosedLoopCirculation::LV]);
+                   samples.back().pressure_mmHg[mechanics::ClosedLoopCirculation::LV],
+                   beat.tension_kPa().maxCoeff(), beat.fibre_stretch().minCoeff(),
+                   beat.fibre_stretch().maxCoeff());
   }
   run.add_stage_time("ep", ep_s);
   run.add_stage_time("tension", tension_s);

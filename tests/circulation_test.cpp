@@ -25,12 +25,14 @@ TEST(Circulation, ValvesAreSmoothDiodes) {
   const ClosedLoopCirculation loop;
   std::vector<double> y = loop.initial_state();
   // LA 10 mmHg above LV: the mitral valve conducts through its open resistance (0.0075 mmHg
-  // s/mL = 7.5 mmHg ms/mL); reversed, it leaks through the closed one. The arctan Heaviside is
-  // 1e-4 from its limit at 10 mmHg, which moves log10 R by 7e-4: 0.2% in the flow.
+  // s/mL = 7.5 mmHg ms/mL); reversed, it leaks through the closed one. At 100 transition widths
+  // (0.1 mmHg) the arctan Heaviside is 1/(pi (pi/2) 100) = 2.0e-3 from its limit, which moves
+  // log10 R by 0.0142: 3.3% in the flow (tolerance 4%).
   const auto open = loop.valve_flows(y.data(), {20, 10, 0, 0});
-  EXPECT_NEAR(open.mitral, 10 / 7.5, 2e-3 * 10 / 7.5);
+  EXPECT_NEAR(open.mitral, 10 / 7.5, 0.04 * 10 / 7.5);
+  EXPECT_LT(open.mitral, 10 / 7.5);
   const auto shut = loop.valve_flows(y.data(), {10, 20, 0, 0});
-  EXPECT_NEAR(shut.mitral, -10 / 75006.2e3, 2e-3 * 10 / 75006.2e3);
+  EXPECT_NEAR(shut.mitral, -10 / 75006.2e3, 0.04 * 10 / 75006.2e3);
   // At equal pressures the valve is half way (log-mean resistance) and carries nothing.
   EXPECT_EQ(loop.valve_flows(y.data(), {10, 10, 0, 0}).mitral, 0.0);
 }
