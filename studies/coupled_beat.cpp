@@ -179,17 +179,17 @@ private:
 };
 
 // The 0D state the beat starts from: the elastance loop's periodic state where its atria start
-// to contract (end-diastasis, which the sinus stimulus at t = 0 begins), with the venous
-// pressures moved by the FE atria's difference from the 0D atria so that the venous return keeps
-// its periodic value.
+// to contract (end-diastasis, which the sinus stimulus at t = 0 begins) for the arteries, and
+// the veins at rest against the FE atria (their pressures, no flow into them): the FE atria are
+// far stiffer than the 0D ones, and the periodic venous return would kick all four pressures into
+// a step-to-step alternation.
 std::vector<double> beat_start_circulation(const mechanics::ClosedLoopCirculation& loop) {
   using C = mechanics::ClosedLoopCirculation;
   const auto& p = loop.params();
-  const double phase = p.la.contraction_start * p.period_ms;
-  std::vector<double> y = mechanics::periodic_state(loop, phase);
-  const C::Pressures zero_d = loop.elastance_pressures(y.data(), phase);
-  y[C::PPulVen] += kDiastaticPressures_mmHg[2] - zero_d[C::LA];
-  y[C::PSysVen] += kDiastaticPressures_mmHg[3] - zero_d[C::RA];
+  std::vector<double> y = mechanics::periodic_state(loop, p.la.contraction_start * p.period_ms);
+  y[C::PPulVen] = kDiastaticPressures_mmHg[2];
+  y[C::PSysVen] = kDiastaticPressures_mmHg[3];
+  y[C::QPulVen] = y[C::QSysVen] = 0;
   return y;
 }
 
