@@ -269,10 +269,18 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   const ElectromechanicalMapping mapping(model.ep, h.problem.mesh, solid.gauss_point_positions(),
                                          solid.gauss_points_per_cell());
   run.set_metric("ep_outside_mechanics_mm", mapping.max_ep_outside_mm());
+  // Ventricles and atria have their own tension models (the reference study: Land 2017 and Rice
+  // 2008 with rat parameters).
   const auto tension = ep::make_tension_model(cfg.get_string("mech.tension_model"));
+  const auto atrial_tension = ep::make_tension_model(cfg.get_string("mech.atrial_tension_model"));
+  std::vector<ElectromechanicalBeat::TensionRegion> regions = {{tension.get(), {}},
+                                                               {atrial_tension.get(), {}}};
+  const auto& chamber = model.ep.point_data.at("chamber");
+  for (int i = 0; i < model.ep.num_points(); ++i)
+    regions[data::is_ventricular(static_cast<int>(chamber(0, i))) ? 0 : 1].nodes.push_back(i);
   ElectromechanicsSettings settings;
   settings.dt_ms = cfg.get_double("mech.dt_ms");
-  ElectromechanicalBeat beat(ep, *tension, mapping, solid, coupling, settings);
+  ElectromechanicalBeat beat(ep, std::move(regions), mapping, solid, coupling, settings);
 
   const HeartMotion motion(h.problem.mesh, model.apex_mm, model.long_axis);
   const Eigen::Matrix3Xd x_start = solid.current_points();

@@ -3,9 +3,18 @@
 #include "core/error.hpp"
 #include "core/stopwatch.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace beatfield {
+
+namespace {
+std::vector<int> all_nodes(int n) {
+  std::vector<int> v(n);
+  for (int i = 0; i < n; ++i) v[i] = i;
+  return v;
+}
+} // namespace
 
 ElectromechanicalBeat::ElectromechanicalBeat(ep::MonodomainSolver& ep,
                                              const ep::TensionModel& tension,
@@ -13,16 +22,41 @@ ElectromechanicalBeat::ElectromechanicalBeat(ep::MonodomainSolver& ep,
                                              SolidSolver& solid,
                                              mechanics::CavityCirculationCoupling& coupling,
                                              ElectromechanicsSettings settings)
-    : ep_(ep), model_(tension), mapping_(mapping), solid_(solid), coupling_(coupling),
-      settings_(settings) {
+    : ElectromechanicalBeat(ep, {{&tension, all_nodes(ep.num_nodes())}}, mapping, solid, coupling,
+                            settings) {}
+
+ElectromechanicalBeat::ElectromechanicalBeat(ep::MonodomainSolver& ep,
+                                             std::vector<TensionRegion> regions,
+                                             const ElectromechanicalMapping& mapping,
+                                             SolidSolver& solid,
+                                             mechanics::CavityCirculationCoupling& coupling,
+                                             ElectromechanicsSettings settings)
+    : ep_(ep), mapping_(mapping), solid_(solid), coupling_(coupling), settings_(settings) {
   if (std::abs(ep.time_ms() - coupling.time_ms()) > 1e-9)
     throw Error("electromechanics: EP at " + std::to_string(ep.time_ms()) +
                 " ms and mechanics at " + std::to_string(coupling.time_ms()) + " ms");
-  const int n = ep.num_nodes(), k = model_.num_states();
-  const std::vector<double> y0 = model_.initial_state();
-  states_.resize(static_cast<size_t>(n) * k);
-  for (int s = 0; s < k; ++s)
-    for (int i = 0; i < n; ++i) states_[static_cast<size_t>(s) * n + i] = y0[s];
+  const int n = ep.num_nodes();
+  std::vector<int> owner(n, -1);
+  for (auto& where : regions) {
+    for (int i : where.nodes) {
+      if (i < 0 || i >= n || owner[i] >= 0)
+        throw Error("electromechanics: EP node " + std::to_string(i) +
+                    " is outside the mesh or in two tension regions");
+      owner[i] = static_cast<int>(regions_.size());
+    }
+    Region r;
+    const int m = static_cast<int>(where.nodes.size()), k = where.model->num_states();
+    const std::vector<double> y0 = where.model->initial_state();
+    r.states.resize(static_cast<size_t>(m) * k);
+    for (int s = 0; s < k; ++s)
+      std::fill_n(r.states.begin() + static_cast<ptrdiff_t>(s) * m, m, y0[s]);
+    r.cai.resize(m), r.stretch.resize(m), r.rate.resize(m), r.tension.assign(m, 0.0);
+    r.where = std::move(where);
+    regions_.push_back(std::move(r));
+  }
+  for (int i = 0; i < n; ++i)
+    if (owner[i] < 0)
+      throw Error("electromechanics: EP node " + std::to_string(i) + " has no tension model");
   tension_ = Eigen::VectorXd::Zero(n);
   stretch_ = Eigen::VectorXd::Ones(n);
   stretch_rate_ = Eigen::VectorXd::Zero(n);
@@ -40,7 +74,6 @@ ElectromechanicalStep ElectromechanicalBeat::step() {
                               stretch_, stretch_rate_);
     rep.tension_s += seconds_since(start);
   }
-  const int n = ep_.num_nodes();
   while (ep_.time_ms() < t1 - 1e-9) {
     const double before = ep_.time_ms();
     auto start = std::chrono::steady_clock::now();
@@ -48,8 +81,15 @@ ElectromechanicalStep ElectromechanicalBeat::step() {
     rep.ep_s += seconds_since(start);
     start = std::chrono::steady_clock::now();
     const Eigen::VectorXd cai = ep_.calcium_mM();
-    model_.step(n, ep_.time_ms() - before, cai.data(), stretch_.data(), stretch_rate_.data(),
-                states_.data(), tension_.data());
+    for (Region& r : regions_) {
+      const std::vector<int>& nodes = r.where.nodes;
+      for (size_t j = 0; j < nodes.size(); ++j)
+        r.cai[j] = cai[nodes[j]], r.stretch[j] = stretch_[nodes[j]],
+        r.rate[j] = stretch_rate_[nodes[j]];
+      r.where.model->step(static_cast<int>(nodes.size()), ep_.time_ms() - before, r.cai.data(),
+                          r.stretch.data(), r.rate.data(), r.states.data(), r.tension.data());
+      for (size_t j = 0; j < nodes.size(); ++j) tension_[nodes[j]] = r.tension[j];
+    }
     rep.tension_s += seconds_since(start);
   }
   const auto start = std::chrono::steady_clock::now();

@@ -30,7 +30,18 @@ struct ElectromechanicalStep {
 // fails is retried as 2, 4, ... sub-steps with the same tension (EP is not repeated).
 class ElectromechanicalBeat {
 public:
+  // A tension model and the EP nodes it runs at.
+  struct TensionRegion {
+    const ep::TensionModel* model;
+    std::vector<int> nodes;
+  };
+  // One tension model at every EP node.
   ElectromechanicalBeat(ep::MonodomainSolver& ep, const ep::TensionModel& tension,
+                        const ElectromechanicalMapping& mapping, SolidSolver& solid,
+                        mechanics::CavityCirculationCoupling& coupling,
+                        ElectromechanicsSettings settings = {});
+  // Tension models by region (e.g. ventricles and atria); every EP node in exactly one region.
+  ElectromechanicalBeat(ep::MonodomainSolver& ep, std::vector<TensionRegion> regions,
                         const ElectromechanicalMapping& mapping, SolidSolver& solid,
                         mechanics::CavityCirculationCoupling& coupling,
                         ElectromechanicsSettings settings = {});
@@ -42,14 +53,18 @@ public:
   mechanics::HemodynamicSample sample() const { return coupling_.sample(); }
 
 private:
+  // A region's model state (SoA over its nodes) and its inputs gathered per sub-step.
+  struct Region {
+    TensionRegion where;
+    std::vector<double> states, cai, stretch, rate, tension;
+  };
   ep::MonodomainSolver& ep_;
-  const ep::TensionModel& model_;
+  std::vector<Region> regions_;
   const ElectromechanicalMapping& mapping_;
   SolidSolver& solid_;
   mechanics::CavityCirculationCoupling& coupling_;
   ElectromechanicsSettings settings_;
-  std::vector<double> states_; // tension model, SoA over EP nodes
-  Eigen::VectorXd tension_, stretch_, stretch_rate_;
+  Eigen::VectorXd tension_, stretch_, stretch_rate_; // per EP node
 };
 
 } // namespace beatfield

@@ -110,7 +110,10 @@ const Schema& study_schema() {
                           "umfpack-gmres and block: GMRES iteration cap; a quarter of it used "
                           "makes the next Newton iteration refactorize"));
     s.add(choice_setting("mech.tension_model", "land2017", ep::tension_model_ids(),
-                         "active tension model at every EP node"));
+                         "active tension model at the ventricular EP nodes"));
+    s.add(choice_setting("mech.atrial_tension_model", "rice2008", ep::tension_model_ids(),
+                         "active tension model at the atrial EP nodes (the reference study: Rice "
+                         "2008 with rat parameters)"));
     s.add(number_setting("mech.newmark_gamma", 0.6, "", 0.5, 1,
                          "Newmark gamma, beta = (gamma + 1/2)^2 / 4; above 1/2 the scheme damps "
                          "the highest frequencies, which the trapezoidal rule (0.5) leaves to "

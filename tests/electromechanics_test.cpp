@@ -4,69 +4,91 @@
 // Checked: blood is conserved (the loop's invariant with the FE-held volume), the FE cavity holds
 // the 0D volume every step, the valves give the four phases in order with the volume constant
 // while both are closed, the LV ejects, and no element inverts.
+#include "core/error.hpp"
 #include "ep/ionic_model.hpp"
 #include "mechanics/land_benchmark.hpp"
 #include "studies/electromechanics.hpp"
 
 #include <gtest/gtest.h>
+#include <memory>
 
 namespace beatfield {
 namespace {
 
-TEST(Electromechanics, EllipsoidLvBeatsThroughThePhasesAndConservesBlood) {
-  const double scale = 3.5; // endocardial radii 24.5 / 59.5 mm: about 107 mL unloaded
+// The enlarged Land ellipsoid with TT2006 cells on its vertices, all stimulated at 20 ms, its
+// LV coupled to the closed loop; the beat is built by the caller (one or several tension models).
+struct EllipsoidLv {
   LandProblem lp = make_land_problem(3, 1, 1000);
-  lp.solid.mesh.points *= scale;
-  const auto frame = lp.solid.frame;
-  lp.solid.frame = [frame, scale](int c, const Eigen::Vector3d& X) { return frame(c, X / scale); };
-  NewtonOptions newton;
-  newton.absolute_tolerance = 1e-5, newton.relative_tolerance = 1e-6;
-  newton.reuse_contraction = 0.05;
-  newton.linear_solver = "umfpack-gmres", newton.max_krylov_iterations = 40;
-
-  SolidSolver solid(lp.solid, newton);
-  NewmarkOptions newmark;
-  newmark.gamma = 0.6, newmark.beta = 0.3025; // (gamma + 1/2)^2 / 4: damps the high frequencies
-  solid.start_dynamics(newmark);
-
-  // EP on the P2 mesh's vertices, fibres from the same frame.
-  TetMesh vertices;
-  vertices.points = lp.solid.mesh.points;
-  vertices.cells = lp.solid.mesh.cells.topRows(4);
-  vertices.labels = lp.solid.mesh.labels;
-  std::vector<int> all(vertices.num_cells());
-  for (int c = 0; c < vertices.num_cells(); ++c) all[c] = c;
-  TetMesh ep = submesh(vertices, all);
-  Eigen::Matrix3Xd fibre(3, ep.num_points());
-  for (int i = 0; i < ep.num_points(); ++i)
-    fibre.col(i) = lp.solid.frame(0, ep.points.col(i)).col(0);
-  ep.point_data["fibre"] = fibre;
-  const auto cell = ep::make_ionic_model("tt2006-epi");
-  ep::MonodomainSettings ms;
-  ms.dt_ms = 0.05;
-  ep::MonodomainSolver monodomain(
-      ep,
-      [&](int c) {
-        Eigen::Vector3d f = Eigen::Vector3d::Zero();
-        for (int k = 0; k < 4; ++k) f += fibre.col(ep.cells(k, c));
-        return ep::transversely_isotropic(f.normalized(), 0.2, 0.05);
-      },
-      *cell, ms);
-  ep::Stimulus stimulus;
-  stimulus.region = ep::Stimulus::Region::Nodes;
-  for (int i = 0; i < ep.num_points(); ++i) stimulus.nodes.push_back(i);
-  stimulus.start_ms = 20, stimulus.duration_ms = 1;
-  monodomain.add_stimulus(stimulus);
-
-  const ElectromechanicalMapping mapping(ep, lp.solid.mesh, solid.gauss_point_positions(),
-                                         solid.gauss_points_per_cell());
-  const auto tension = ep::make_tension_model("land2017");
-  const mechanics::ClosedLoopCirculation loop;
-  mechanics::CavityCirculationCoupling coupled(
-      solid, {{mechanics::ClosedLoopCirculation::LV, lp.cavity, 0}}, loop);
+  std::unique_ptr<SolidSolver> solid;
+  TetMesh ep;
+  std::unique_ptr<ep::IonicModel> cell = ep::make_ionic_model("tt2006-epi");
+  std::unique_ptr<ep::MonodomainSolver> monodomain;
+  std::unique_ptr<ElectromechanicalMapping> mapping;
+  mechanics::ClosedLoopCirculation loop;
+  std::unique_ptr<mechanics::CavityCirculationCoupling> coupled;
   ElectromechanicsSettings settings;
-  settings.dt_ms = 2;
-  ElectromechanicalBeat beat(monodomain, *tension, mapping, solid, coupled, settings);
+
+  EllipsoidLv() {
+    const double scale = 3.5; // endocardial radii 24.5 / 59.5 mm: about 107 mL unloaded
+    lp.solid.mesh.points *= scale;
+    const auto frame = lp.solid.frame;
+    lp.solid.frame = [frame, scale](int c, const Eigen::Vector3d& X) {
+      return frame(c, X / scale);
+    };
+    NewtonOptions newton;
+    newton.absolute_tolerance = 1e-5, newton.relative_tolerance = 1e-6;
+    newton.reuse_contraction = 0.05;
+    newton.linear_solver = "umfpack-gmres", newton.max_krylov_iterations = 40;
+    solid = std::make_unique<SolidSolver>(lp.solid, newton);
+    NewmarkOptions newmark;
+    newmark.gamma = 0.6, newmark.beta = 0.3025; // (gamma + 1/2)^2 / 4: damps the high frequencies
+    solid->start_dynamics(newmark);
+
+    // EP on the P2 mesh's vertices, fibres from the same frame.
+    TetMesh vertices;
+    vertices.points = lp.solid.mesh.points;
+    vertices.cells = lp.solid.mesh.cells.topRows(4);
+    vertices.labels = lp.solid.mesh.labels;
+    std::vector<int> all(vertices.num_cells());
+    for (int c = 0; c < vertices.num_cells(); ++c) all[c] = c;
+    ep = submesh(vertices, all);
+    Eigen::Matrix3Xd fibre(3, ep.num_points());
+    for (int i = 0; i < ep.num_points(); ++i)
+      fibre.col(i) = lp.solid.frame(0, ep.points.col(i)).col(0);
+    ep.point_data["fibre"] = fibre;
+    ep::MonodomainSettings ms;
+    ms.dt_ms = 0.05;
+    monodomain = std::make_unique<ep::MonodomainSolver>(
+        ep,
+        [this, fibre](int c) {
+          Eigen::Vector3d f = Eigen::Vector3d::Zero();
+          for (int k = 0; k < 4; ++k) f += fibre.col(ep.cells(k, c));
+          return ep::transversely_isotropic(f.normalized(), 0.2, 0.05);
+        },
+        *cell, ms);
+    ep::Stimulus stimulus;
+    stimulus.region = ep::Stimulus::Region::Nodes;
+    for (int i = 0; i < ep.num_points(); ++i) stimulus.nodes.push_back(i);
+    stimulus.start_ms = 20, stimulus.duration_ms = 1;
+    monodomain->add_stimulus(stimulus);
+
+    mapping = std::make_unique<ElectromechanicalMapping>(
+        ep, lp.solid.mesh, solid->gauss_point_positions(), solid->gauss_points_per_cell());
+    coupled = std::make_unique<mechanics::CavityCirculationCoupling>(
+        *solid,
+        std::vector<mechanics::FeChamber>{{mechanics::ClosedLoopCirculation::LV, lp.cavity, 0}},
+        loop);
+    settings.dt_ms = 2;
+  }
+};
+
+TEST(Electromechanics, EllipsoidLvBeatsThroughThePhasesAndConservesBlood) {
+  EllipsoidLv e;
+  const auto tension = ep::make_tension_model("land2017");
+  ElectromechanicalBeat beat(*e.monodomain, *tension, *e.mapping, *e.solid, *e.coupled, e.settings);
+  const mechanics::ClosedLoopCirculation& loop = e.loop;
+  SolidSolver& solid = *e.solid;
+  mechanics::CavityCirculationCoupling& coupled = *e.coupled;
 
   const double blood0 = loop.blood_volume_mL(coupled.circulation_state().data());
   std::vector<mechanics::HemodynamicSample> samples{beat.sample()};
@@ -109,6 +131,34 @@ TEST(Electromechanics, EllipsoidLvBeatsThroughThePhasesAndConservesBlood) {
   // volume of at least 15% of the end-diastolic volume.
   EXPECT_GT(m.lv_peak_mmhg, m.aortic_dia_mmhg + 5);
   EXPECT_GT(m.lv_ef, 0.15);
+}
+
+// Tension models by region: the same model in two regions (odd and even EP nodes) gives the
+// beat of one model everywhere, step by step, to round-off (the threaded sums of the assembly may
+// add in another order); a node given another node's Ca_i, stretch or tension would differ by kPa.
+TEST(Electromechanics, TensionRegionsReproduceOneModelEverywhere) {
+  EllipsoidLv one, split;
+  const auto land = ep::make_tension_model("land2017");
+  ElectromechanicalBeat a(*one.monodomain, *land, *one.mapping, *one.solid, *one.coupled,
+                          one.settings);
+  std::vector<ElectromechanicalBeat::TensionRegion> regions = {{land.get(), {}}, {land.get(), {}}};
+  for (int i = 0; i < split.ep.num_points(); ++i) regions[i % 2].nodes.push_back(i);
+  ElectromechanicalBeat b(*split.monodomain, std::move(regions), *split.mapping, *split.solid,
+                          *split.coupled, split.settings);
+  double peak = 0;
+  while (a.time_ms() < 60 - 1e-9) {
+    ASSERT_TRUE(a.step().converged);
+    ASSERT_TRUE(b.step().converged);
+    ASSERT_LT((a.tension_kPa() - b.tension_kPa()).cwiseAbs().maxCoeff(), 1e-6) << a.time_ms();
+    ASSERT_NEAR(a.sample().volume_mL[1], b.sample().volume_mL[1], 1e-9) << a.time_ms();
+    peak = std::max(peak, a.tension_kPa().maxCoeff());
+  }
+  EXPECT_GT(peak, 1.0); // the comparison covers a rising tension
+  // A node in no region, or in two, is an error.
+  std::vector<ElectromechanicalBeat::TensionRegion> gap = {{land.get(), {0}}};
+  EXPECT_THROW(ElectromechanicalBeat(*split.monodomain, gap, *split.mapping, *split.solid,
+                                     *split.coupled, split.settings),
+               Error);
 }
 
 } // namespace
