@@ -71,13 +71,20 @@ BeatMetrics beat_metrics(const std::vector<HemodynamicSample>& beat) {
   return m;
 }
 
+namespace {
+// The 0D loop with every chamber on its elastance, from state y0 at t = 0.
+StiffOde elastance_ode(const ClosedLoopCirculation& loop, const std::vector<double>& y0) {
+  return StiffOde([&loop](double t, const double* y,
+                          double* d) { loop.rhs(y, loop.elastance_pressures(y, t), d); },
+                  y0, 0.0, 1e-9, 1e-9, 1.0);
+}
+} // namespace
+
 ElastanceLoopRun run_elastance_loop(const ClosedLoopCirculation& loop, int max_beats,
                                     double tolerance, double sample_ms) {
   using C = ClosedLoopCirculation;
   const double period = loop.params().period_ms;
-  StiffOde ode(
-      [&](double t, const double* y, double* d) { loop.rhs(y, loop.elastance_pressures(y, t), d); },
-      loop.initial_state(), 0.0, 1e-9, 1e-9, 1.0);
+  StiffOde ode = elastance_ode(loop, loop.initial_state());
   ElastanceLoopRun run;
   run.blood_volume_mL = loop.blood_volume_mL(ode.state());
   auto sample = [&] {
@@ -123,9 +130,7 @@ std::vector<double> periodic_state(const ClosedLoopCirculation& loop, double pha
     throw Error("circulation: the 0D loop is not periodic after " + std::to_string(max_beats) +
                 " beats");
   if (phase_ms <= 0) return run.final_state;
-  StiffOde ode(
-      [&](double t, const double* y, double* d) { loop.rhs(y, loop.elastance_pressures(y, t), d); },
-      run.final_state, 0.0, 1e-9, 1e-9, 1.0);
+  StiffOde ode = elastance_ode(loop, run.final_state);
   ode.advance_to(phase_ms);
   return std::vector<double>(ode.state(), ode.state() + ClosedLoopCirculation::kNumStates);
 }

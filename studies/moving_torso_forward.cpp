@@ -21,13 +21,12 @@ MovingTorsoForward::MovingTorsoForward(const data::HeartModel& model, const Conf
     ep_to_conductor_.push_back(remesher_.node_index()[i]);
   }
   myocardium_node_.assign(m.num_points(), 0);
-  for (int c = 0; c < m.num_cells(); ++c)
-    if (data::is_myocardium(m.labels[c]))
-      for (int k = 0; k < 4; ++k) myocardium_node_[m.cells(k, c)] = 1;
   heart_node_.assign(m.num_points(), 0);
   for (int c = 0; c < m.num_cells(); ++c)
-    if (data::is_heart(m.labels[c]))
-      for (int k = 0; k < 4; ++k) heart_node_[m.cells(k, c)] = 1;
+    for (int k = 0; k < 4; ++k) {
+      myocardium_node_[m.cells(k, c)] |= data::is_myocardium(m.labels[c]);
+      heart_node_[m.cells(k, c)] |= data::is_heart(m.labels[c]);
+    }
   passive_ = submesh(
       m, [](int l) { return data::is_heart(l) && !data::is_myocardium(l); }, &passive_node_);
   for (int i = 0; i < passive_.num_points(); ++i)
