@@ -97,6 +97,27 @@ MonodomainSolver::MonodomainSolver(const TetMesh& mesh, const CellTensor& sigma,
   v_next_ = potential_mV();
 }
 
+void MonodomainSolver::save_state(io::StateArrays& out, const std::string& prefix) const {
+  out.put(prefix + ".t_ms", t_ms_);
+  out.put(prefix + ".vm_mV", v_);
+  out.put(prefix + ".activation_ms", activation_);
+  out.put(prefix + ".repolarisation_ms", repolarisation_);
+  out.put(prefix + ".peak_mV", peak_);
+  for (size_t k = 0; k < regions_.size(); ++k)
+    out.put(prefix + ".region" + std::to_string(k) + "_states", regions_[k].states);
+}
+
+void MonodomainSolver::load_state(const io::StateArrays& in, const std::string& prefix) {
+  t_ms_ = in.scalar(prefix + ".t_ms");
+  v_ = in.vector(prefix + ".vm_mV", n_);
+  activation_ = in.vector(prefix + ".activation_ms", n_);
+  repolarisation_ = in.vector(prefix + ".repolarisation_ms", n_);
+  peak_ = in.vector(prefix + ".peak_mV", n_);
+  for (size_t k = 0; k < regions_.size(); ++k)
+    regions_[k].states = in.get(prefix + ".region" + std::to_string(k) + "_states",
+                                static_cast<long>(regions_[k].states.size()));
+}
+
 void MonodomainSolver::add_stimulus(const Stimulus& s) {
   stimuli_.emplace_back(s, s.select(mesh_));
 }

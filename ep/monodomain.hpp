@@ -1,6 +1,7 @@
 #pragma once
 #include "core/assembly.hpp"
 #include "core/fe_operators.hpp"
+#include "core/io/state_file.hpp"
 #include "core/linear_solver.hpp"
 #include "core/tet_mesh.hpp"
 #include "ep/ionic_model.hpp"
@@ -52,6 +53,10 @@ public:
   void advance_to(double t_ms);
 
   double time_ms() const { return t_ms_; }
+  // What evolves (time, Vm, every cell's state, activation and APD bookkeeping) as arrays named
+  // prefix.*, to restart a run; load needs the same mesh, regions and models.
+  void save_state(io::StateArrays& out, const std::string& prefix) const;
+  void load_state(const io::StateArrays& in, const std::string& prefix);
   int num_nodes() const { return n_; }
   const Eigen::VectorXd& potential_mV() const { return v_; }
   // Cytosolic calcium (mM), or zeros for models without calcium.

@@ -42,6 +42,27 @@ void CavityCirculationCoupling::restore(const Snapshot& s) {
   load_solid(p_);
 }
 
+void CavityCirculationCoupling::save_state(io::StateArrays& out, const std::string& prefix) const {
+  const Snapshot s = snapshot();
+  out.put(prefix + ".displacement", s.solid.state);
+  out.put(prefix + ".velocity", s.solid.velocity);
+  out.put(prefix + ".acceleration", s.solid.acceleration);
+  out.put(prefix + ".circulation", s.y);
+  out.put(prefix + ".pressures_mmHg", s.p);
+  out.put(prefix + ".t_ms", s.t_ms);
+}
+
+void CavityCirculationCoupling::load_state(const io::StateArrays& in, const std::string& prefix) {
+  const long n = solid_.num_dofs();
+  Snapshot s;
+  s.solid = {in.vector(prefix + ".displacement", n), in.vector(prefix + ".velocity", n),
+             in.vector(prefix + ".acceleration", n)};
+  s.y = in.get(prefix + ".circulation", static_cast<long>(y_.size()));
+  s.p = in.get(prefix + ".pressures_mmHg", static_cast<long>(p_.size()));
+  s.t_ms = in.scalar(prefix + ".t_ms");
+  restore(s);
+}
+
 double CavityCirculationCoupling::fe_volume_mL(int k) const {
   return fe_volumes().at(k);
 }

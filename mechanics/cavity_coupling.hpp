@@ -1,4 +1,5 @@
 #pragma once
+#include "core/io/state_file.hpp"
 #include "mechanics/cavity_volume.hpp"
 #include "mechanics/closed_loop_circulation.hpp"
 #include "mechanics/hemodynamics.hpp"
@@ -45,6 +46,10 @@ public:
   };
   Snapshot snapshot() const { return {solid_.dynamic_state(), y_, p_, t_}; }
   void restore(const Snapshot& s);
+  // The snapshot as arrays named prefix.*, to restart a run on the same mesh (the solid must be
+  // in dynamics with the same Newmark options).
+  void save_state(io::StateArrays& out, const std::string& prefix) const;
+  void load_state(const io::StateArrays& in, const std::string& prefix);
 
   double time_ms() const { return t_; }
   const std::vector<double>& circulation_state() const { return y_; }

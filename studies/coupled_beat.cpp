@@ -7,6 +7,7 @@
 #include "ecg/ecg_csv.hpp"
 #include "ecg/leads.hpp"
 #include "studies/beat_outputs.hpp"
+#include "studies/beat_record.hpp"
 #include "studies/conductor_motion.hpp"
 #include "studies/electromechanics.hpp"
 #include "studies/heart_mechanics.hpp"
@@ -242,8 +243,7 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   solid.set_verbose(!quiet); // Newton lines: minutes of silence otherwise
   // Each cavity's volume before and after the inflation: the chambers' passive compliance.
   const char* chamber_names[] = {"lv", "rv", "la", "ra"};
-  auto record_volumes = [&](const std::string& when) {
-    const Eigen::Matrix3Xd x = solid.current_points();
+  auto record_volumes = [&](const std::string& when, const Eigen::Matrix3Xd& x) {
     std::string line = when + " cavity volumes:";
     for (size_t k = 0; k < h.chambers.size(); ++k) {
       const double v = 1e-3 * cavity_volume_mm3(h.chambers[k].cavity, x);
@@ -254,11 +254,17 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     }
     say(line);
   };
-  record_volumes("reference");
+  record_volumes("reference", solid.current_points());
   NewmarkOptions newmark;
   newmark.gamma = cfg.get_double("mech.newmark_gamma");
   newmark.beta = 0.25 * (newmark.gamma + 0.5) * (newmark.gamma + 0.5);
-  {
+  // A restart takes the state after the inflation and the steps so far from its checkpoint.
+  const std::string restart_from = cfg.get_string("beat.restart_from");
+  std::unique_ptr<io::StateArrays> saved;
+  if (!restart_from.empty()) {
+    saved = std::make_unique<io::StateArrays>(io::StateArrays::read(restart_from));
+    solid.start_dynamics(newmark);
+  } else {
     RunFolder::Stage stage(run, "reload");
     const auto reload_start = std::chrono::steady_clock::now();
     auto set_load = [&](double s) {
@@ -291,7 +297,12 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     }
     cost.reload_s = seconds_since(reload_start);
   }
-  record_volumes("diastatic");
+  const Eigen::Index n_solid = h.problem.mesh.num_points();
+  const Eigen::Matrix3Xd x_start =
+      saved ? Eigen::Matrix3Xd(
+                  saved->vector("beat.diastatic_points_mm", 3 * n_solid).reshaped(3, n_solid))
+            : solid.current_points();
+  record_volumes("diastatic", x_start);
 
   mechanics::CirculationParams params;
   params.period_ms = cfg.get_double("beat.cycle_length_ms");
@@ -313,9 +324,24 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   ElectromechanicsSettings settings;
   settings.dt_ms = cfg.get_double("mech.dt_ms");
   ElectromechanicalBeat beat(ep, std::move(regions), mapping, solid, coupling, settings);
+  BeatRecord record;
+  if (saved) {
+    beat.load_state(*saved);
+    record.load(*saved);
+    say("restarted from " + restart_from + " at " + std::to_string(beat.time_ms()) + " ms");
+  } else {
+    record.samples = {beat.sample()};
+  }
+  const double checkpoint_every = cfg.get_double("beat.checkpoint_every_ms");
+  auto write_checkpoint = [&] {
+    io::StateArrays state;
+    beat.save_state(state);
+    record.save(state);
+    state.put("beat.diastatic_points_mm", Eigen::VectorXd(x_start.reshaped()));
+    state.write(run.file("checkpoint.h5"));
+  };
 
   const HeartMotion motion(h.problem.mesh, model.apex_mm, model.long_axis);
-  const Eigen::Matrix3Xd x_start = solid.current_points();
   io::XdmfWriter heart_series(run.file("heart.xdmf"), h.problem.mesh, true);
   io::XdmfWriter vm_series(run.file("vm.xdmf"), model.ep, true);
   auto write_frames = [&](double t, const Eigen::Matrix3Xd& x, bool heart_frame, bool vm_frame) {
@@ -339,32 +365,31 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   auto record_ecg = [&](double t, const Eigen::Matrix3Xd& x) {
     if (torso) torso->record(t, x - h.problem.mesh.points, ep.potential_mV());
   };
-  std::vector<mechanics::HemodynamicSample> samples{beat.sample()};
-  write_frames(0, x_start, true, true);
+  std::vector<mechanics::HemodynamicSample>& samples = record.samples;
+  const double t_first = beat.time_ms();
+  write_frames(t_first, solid.current_points(), true, true);
   try {
-    record_ecg(0, x_start);
+    record_ecg(t_first, solid.current_points());
   } catch (const Error& e) {
-    throw Error(std::string("the moving conductor failed at 0 ms, after the passive inflation (an "
-                            "epicardium through the pericardial cavity wall intersects it: is "
-                            "mech.pericardium none?): ") +
+    throw Error("the moving conductor failed at " + std::to_string(t_first) +
+                " ms, after the passive inflation (an epicardium through the pericardial cavity "
+                "wall intersects it: is mech.pericardium none?): " +
                 e.what());
   }
   const double duration = cfg.get_double("beat.duration_ms");
   const double heart_every = cfg.get_double("mech.output_every_ms"),
                vm_every = cfg.get_double("beat.vm_every_ms");
-  const int steps = static_cast<int>(std::ceil(duration / settings.dt_ms - 1e-9));
+  const int steps =
+      std::max(0, static_cast<int>(std::ceil((duration - t_first) / settings.dt_ms - 1e-9)));
   double& ep_s = cost.ep_s;
   double& tension_s = cost.tension_s;
   double& mech_s = cost.mechanics_s;
-  double esv = 1e300;
-  double twist_apex = 0, twist_base = 0, avpd_lv = 0, avpd_rv = 0, avpd_septum = 0;
-  int newton_iterations = 0, cuts = 0;
   std::string failure;
   for (int k = 0; k < steps; ++k) {
     const ElectromechanicalStep r = beat.step();
     ep_s += r.ep_s, tension_s += r.tension_s, mech_s += r.mechanics_s;
     cost.circulation_s += r.circulation_s;
-    newton_iterations += r.newton_iterations, cuts += r.cuts;
+    record.newton_iterations += r.newton_iterations, record.cuts += r.cuts;
     if (!r.converged) {
       failure = r.failure;
       break;
@@ -372,13 +397,14 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     samples.push_back(beat.sample());
     const double t = beat.time_ms();
     const Eigen::Matrix3Xd x = solid.current_points();
-    avpd_lv = std::max(avpd_lv, motion.descent(motion.lv(), x_start, x));
-    avpd_rv = std::max(avpd_rv, motion.descent(motion.rv(), x_start, x));
-    avpd_septum = std::max(avpd_septum, motion.descent(motion.septum(), x_start, x));
-    if (samples.back().volume_mL[mechanics::ClosedLoopCirculation::LV] < esv) {
-      esv = samples.back().volume_mL[mechanics::ClosedLoopCirculation::LV];
-      twist_apex = motion.rotation_deg(motion.apical(), x_start, x);
-      twist_base = motion.rotation_deg(motion.basal(), x_start, x);
+    record.avpd_lv_mm = std::max(record.avpd_lv_mm, motion.descent(motion.lv(), x_start, x));
+    record.avpd_rv_mm = std::max(record.avpd_rv_mm, motion.descent(motion.rv(), x_start, x));
+    record.avpd_septum_mm =
+        std::max(record.avpd_septum_mm, motion.descent(motion.septum(), x_start, x));
+    if (samples.back().volume_mL[mechanics::ClosedLoopCirculation::LV] < record.esv_mL) {
+      record.esv_mL = samples.back().volume_mL[mechanics::ClosedLoopCirculation::LV];
+      record.twist_apex_deg = motion.rotation_deg(motion.apical(), x_start, x);
+      record.twist_base_deg = motion.rotation_deg(motion.basal(), x_start, x);
     }
     auto due = [&](double every) {
       return std::fmod(t + 1e-6, every) < settings.dt_ms - 1e-9 || k + 1 == steps;
@@ -386,6 +412,7 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     write_frames(t, x, due(heart_every), due(vm_every));
     // The traces, figures and metrics so far, so that an interrupted beat keeps them.
     if (due(heart_every)) report_hemodynamics(run, samples, samples);
+    if (checkpoint_every > 0 && due(checkpoint_every)) write_checkpoint();
     if (due(ecg_every)) {
       try {
         const auto frame_start = std::chrono::steady_clock::now();
@@ -418,26 +445,26 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   run.add_stage_time("mechanics", mech_s);
   run.add_stage_time("circulation", cost.circulation_s);
   cost.simulated_ms = beat.time_ms();
-  cost.newton_iterations = newton_iterations;
+  cost.newton_iterations = record.newton_iterations;
   report_hemodynamics(run, samples, samples);
   if (torso) torso->finish(cfg, run);
   // Where the solid is most compressed: a collapsing element is a first suspect of a stall.
   const SolidSolver::JacobianMinimum lowest_J = solid.min_jacobian();
   const int lowest_J_label = lowest_J.cell < 0 ? -1 : h.problem.mesh.labels[lowest_J.cell];
-  run.set_metrics({{"avpd_lv_mm", avpd_lv},
-                   {"avpd_rv_mm", avpd_rv},
-                   {"avpd_septum_mm", avpd_septum},
-                   {"twist_apex_deg", twist_apex},
-                   {"twist_base_deg", twist_base},
+  run.set_metrics({{"avpd_lv_mm", record.avpd_lv_mm},
+                   {"avpd_rv_mm", record.avpd_rv_mm},
+                   {"avpd_septum_mm", record.avpd_septum_mm},
+                   {"twist_apex_deg", record.twist_apex_deg},
+                   {"twist_base_deg", record.twist_base_deg},
                    {"mech_unknowns", solid.num_dofs()},
                    {"coupling_steps", static_cast<int>(samples.size()) - 1},
-                   {"newton_iterations", newton_iterations},
-                   {"step_cuts", cuts},
+                   {"newton_iterations", record.newton_iterations},
+                   {"step_cuts", record.cuts},
                    {"min_det_F", lowest_J.det_F},
                    {"min_det_F_label", lowest_J_label},
                    {"seconds_per_simulated_ms",
                     (ep_s + tension_s + mech_s + cost.circulation_s + cost.torso_s) /
-                        std::max(1e-9, beat.time_ms())}});
+                        std::max(1e-9, beat.time_ms() - t_first)}});
   if (!failure.empty())
     throw Error("coupled beat stopped at " + std::to_string(beat.time_ms()) + " ms (" + failure +
                 "; smallest det F " + std::to_string(lowest_J.det_F) + " in solid cell " +

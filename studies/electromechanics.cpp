@@ -62,6 +62,31 @@ ElectromechanicalBeat::ElectromechanicalBeat(ep::MonodomainSolver& ep,
   stretch_rate_ = Eigen::VectorXd::Zero(n);
 }
 
+void ElectromechanicalBeat::save_state(io::StateArrays& out) const {
+  ep_.save_state(out, "ep");
+  coupling_.save_state(out, "mechanics");
+  for (size_t k = 0; k < regions_.size(); ++k)
+    out.put("tension.region" + std::to_string(k) + "_states", regions_[k].states);
+  out.put("tension.kPa", tension_);
+  out.put("steps.first_cut", first_cut_);
+  out.put("steps.at_first_cut", steps_at_first_cut_);
+}
+
+void ElectromechanicalBeat::load_state(const io::StateArrays& in) {
+  ep_.load_state(in, "ep");
+  coupling_.load_state(in, "mechanics");
+  for (size_t k = 0; k < regions_.size(); ++k)
+    regions_[k].states = in.get("tension.region" + std::to_string(k) + "_states",
+                                static_cast<long>(regions_[k].states.size()));
+  tension_ = in.vector("tension.kPa", tension_.size());
+  first_cut_ = static_cast<int>(in.scalar("steps.first_cut"));
+  steps_at_first_cut_ = static_cast<int>(in.scalar("steps.at_first_cut"));
+  if (std::abs(ep_.time_ms() - coupling_.time_ms()) > 1e-9)
+    throw Error("electromechanics: the saved EP (" + std::to_string(ep_.time_ms()) +
+                " ms) and mechanics (" + std::to_string(coupling_.time_ms()) +
+                " ms) are at different times");
+}
+
 ElectromechanicalStep ElectromechanicalBeat::step() {
   ElectromechanicalStep rep;
   const double t0 = coupling_.time_ms(), t1 = t0 + settings_.dt_ms;

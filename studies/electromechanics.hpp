@@ -53,6 +53,10 @@ public:
   const Eigen::VectorXd& tension_kPa() const { return tension_; }   // per EP node
   const Eigen::VectorXd& fibre_stretch() const { return stretch_; } // per EP node
   mechanics::HemodynamicSample sample() const { return coupling_.sample(); }
+  // The whole coupled state (EP, tension models, solid, circulation, the step division) as
+  // arrays, to restart a beat from where it was saved.
+  void save_state(io::StateArrays& out) const;
+  void load_state(const io::StateArrays& in);
 
 private:
   // A region's model state (SoA over its nodes) and its inputs gathered per sub-step.

@@ -132,6 +132,13 @@ const Schema& study_schema() {
                          "pericardium robin: normal spring stiffness per epicardial area"));
     s.add(number_setting("mech.robin_damping_kPa_ms_per_mm", 5.0, "kPa ms/mm", 0, 1e6,
                          "pericardium robin: normal dashpot per epicardial area"));
+    s.add(number_setting("beat.checkpoint_every_ms", 10.0, "ms", 0, 1e5,
+                         "coupled beat: interval at which checkpoint.h5 (the whole coupled state) "
+                         "is rewritten in the run folder; 0: never"));
+    s.add({"beat.restart_from", std::string(""), "",
+           "coupled beat: a checkpoint.h5 of an earlier run of the same model and settings to "
+           "continue from (its passive inflation and the steps before are not repeated; the new "
+           "run's frames start there, its traces and metrics cover the whole beat)"});
     s.add(number_setting("mech.output_every_ms", 5.0, "ms", 0.01, 1e5,
                          "interval of the deforming-heart frames"));
     for (const char* v : {"enddiastatic", "enddiastolic", "endsystolic"})

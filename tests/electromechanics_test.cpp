@@ -8,6 +8,7 @@
 #include "ep/ionic_model.hpp"
 #include "mechanics/land_benchmark.hpp"
 #include "studies/electromechanics.hpp"
+#include "tests/test_helpers.hpp"
 
 #include <gtest/gtest.h>
 #include <memory>
@@ -159,6 +160,50 @@ TEST(Electromechanics, TensionRegionsReproduceOneModelEverywhere) {
   EXPECT_THROW(ElectromechanicalBeat(*split.monodomain, gap, *split.mapping, *split.solid,
                                      *split.coupled, split.settings),
                Error);
+}
+
+TEST(Electromechanics, ARestartFromTheSavedStateRepeatsTheUninterruptedBeat) {
+  // Saved while the tension rises (cells stimulated at 20 ms), written to HDF5 and read into a
+  // second, newly built beat: the steps after it match the first beat's within what the Newton
+  // tolerance (1e-5 mN) allows, since the first beat's GMRES is preconditioned by a factorization
+  // of an earlier step and the second's by a fresh one (measured: 1e-8 kPa, 1e-9 mm). State left
+  // out of the file (a tension model's, the EP cells', the Newmark velocity) differs by far more.
+  EllipsoidLv one, two;
+  const auto land = ep::make_tension_model("land2017");
+  ElectromechanicalBeat a(*one.monodomain, *land, *one.mapping, *one.solid, *one.coupled,
+                          one.settings);
+  ElectromechanicalBeat b(*two.monodomain, *land, *two.mapping, *two.solid, *two.coupled,
+                          two.settings);
+  while (a.time_ms() < 40 - 1e-9) ASSERT_TRUE(a.step().converged);
+  const auto file = test::temp_dir("restart") / "checkpoint.h5";
+  io::StateArrays saved;
+  a.save_state(saved);
+  saved.write(file);
+  b.load_state(io::StateArrays::read(file));
+  ASSERT_EQ(b.time_ms(), 40);
+  for (int k = 0; k < 5; ++k) {
+    ASSERT_TRUE(a.step().converged);
+    ASSERT_TRUE(b.step().converged);
+  }
+  EXPECT_GT(a.tension_kPa().maxCoeff(), 1.0);
+  EXPECT_LT((a.tension_kPa() - b.tension_kPa()).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT((one.monodomain->potential_mV() - two.monodomain->potential_mV()).cwiseAbs().maxCoeff(),
+            1e-9);
+  EXPECT_LT((one.solid->displacement() - two.solid->displacement()).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_NEAR(a.sample().volume_mL[1], b.sample().volume_mL[1], 1e-6);
+  EXPECT_NEAR(a.sample().aortic_mmHg, b.sample().aortic_mmHg, 1e-6);
+  // A state file of another model names the array that does not fit.
+  io::StateArrays other;
+  other.put("ep.t_ms", 0.0);
+  other.put("ep.vm_mV", std::vector<double>(3, -85.0));
+  other.write(file);
+  try {
+    b.load_state(io::StateArrays::read(file));
+    FAIL() << "a state of 3 nodes was loaded";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("checkpoint.h5"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'ep.vm_mV'"), std::string::npos) << e.what();
+  }
 }
 
 } // namespace

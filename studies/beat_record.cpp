@@ -1,0 +1,42 @@
+#include "studies/beat_record.hpp"
+
+namespace beatfield {
+namespace {
+constexpr long kSampleValues = 16; // t, 4 volumes, 4 pressures, aorta, PA, 4 flows, atria
+} // namespace
+
+void BeatRecord::save(io::StateArrays& out) const {
+  std::vector<double> flat;
+  flat.reserve(samples.size() * kSampleValues);
+  for (const mechanics::HemodynamicSample& s : samples) {
+    flat.push_back(s.t_ms);
+    flat.insert(flat.end(), s.volume_mL.begin(), s.volume_mL.end());
+    flat.insert(flat.end(), s.pressure_mmHg.begin(), s.pressure_mmHg.end());
+    flat.insert(flat.end(), {s.aortic_mmHg, s.pulmonary_artery_mmHg, s.flows.mitral, s.flows.aortic,
+                             s.flows.tricuspid, s.flows.pulmonary, s.atria_active ? 1.0 : 0.0});
+  }
+  out.put("record.samples", std::move(flat));
+  out.put("record.motion",
+          std::vector<double>{esv_mL, twist_apex_deg, twist_base_deg, avpd_lv_mm, avpd_rv_mm,
+                              avpd_septum_mm, double(newton_iterations), double(cuts)});
+}
+
+void BeatRecord::load(const io::StateArrays& in) {
+  const std::vector<double>& flat = in.get("record.samples");
+  samples.assign(flat.size() / kSampleValues, {});
+  for (size_t k = 0; k < samples.size(); ++k) {
+    const double* v = flat.data() + k * kSampleValues;
+    mechanics::HemodynamicSample& s = samples[k];
+    s.t_ms = v[0];
+    for (int c = 0; c < 4; ++c) s.volume_mL[c] = v[1 + c], s.pressure_mmHg[c] = v[5 + c];
+    s.aortic_mmHg = v[9], s.pulmonary_artery_mmHg = v[10];
+    s.flows = {v[11], v[12], v[13], v[14]};
+    s.atria_active = v[15] != 0;
+  }
+  const std::vector<double>& m = in.get("record.motion", 8);
+  esv_mL = m[0], twist_apex_deg = m[1], twist_base_deg = m[2];
+  avpd_lv_mm = m[3], avpd_rv_mm = m[4], avpd_septum_mm = m[5];
+  newton_iterations = static_cast<int>(m[6]), cuts = static_cast<int>(m[7]);
+}
+
+} // namespace beatfield

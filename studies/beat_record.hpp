@@ -1,0 +1,22 @@
+#pragma once
+#include "core/io/state_file.hpp"
+#include "mechanics/hemodynamics.hpp"
+
+#include <vector>
+
+namespace beatfield {
+
+// What the coupled beat's metrics accumulate over its steps: the haemodynamic samples, the
+// largest AV-plane descents (mm), the twist at the smallest LV volume (deg) and the solver's
+// counts. Saved with a checkpoint so that a restarted beat reports the whole beat.
+struct BeatRecord {
+  std::vector<mechanics::HemodynamicSample> samples;
+  double esv_mL = 1e300, twist_apex_deg = 0, twist_base_deg = 0;
+  double avpd_lv_mm = 0, avpd_rv_mm = 0, avpd_septum_mm = 0;
+  int newton_iterations = 0, cuts = 0;
+
+  void save(io::StateArrays& out) const;
+  void load(const io::StateArrays& in);
+};
+
+} // namespace beatfield
