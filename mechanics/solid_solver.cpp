@@ -754,9 +754,20 @@ NewtonReport SolidSolver::newmark_step(double dt, const Eigen::VectorXd* guess,
   auto values = [](SparseMatrix& A) {
     return Eigen::Map<Eigen::VectorXd>(A.valuePtr(), A.nonZeros());
   };
-  if (damping_state_.size() != u_n.size() || damping_state_ != u_n) {
+  if (damping_state_.size() == 0 || (!nm.rayleigh_at_reference && damping_state_ != u_n)) {
     Evaluation start;
-    if (!evaluate(u_n, true, start)) {
+    bool ok = true;
+    if (nm.rayleigh_at_reference) {
+      const std::vector<double> p = pressure_kPa_;
+      const Eigen::VectorXd ta = active_tension_;
+      std::fill(pressure_kPa_.begin(), pressure_kPa_.end(), 0.0);
+      active_tension_.setZero();
+      ok = evaluate(Eigen::VectorXd::Zero(u_n.size()), true, start);
+      pressure_kPa_ = p, active_tension_ = ta;
+    } else {
+      ok = evaluate(u_n, true, start);
+    }
+    if (!ok) {
       NewtonReport rep;
       rep.failure = "an element is inverted at the start of the step";
       return rep;

@@ -78,6 +78,10 @@ struct NewmarkOptions {
   double beta = 0.25, gamma = 0.5;
   double rayleigh_mass_per_ms = 0.1;
   double rayleigh_stiffness_ms = 40.0;
+  // The stiffness-proportional damping from the unloaded tangent at the reference (positive
+  // definite) instead of the tangent at each step's start, which loads (follower pressure,
+  // compressive stress) can make indefinite: damping that feeds energy into those modes.
+  bool rayleigh_at_reference = false;
 };
 
 // Total Lagrangian P2 solid, nearly incompressible by an isochoric/volumetric split: the law acts

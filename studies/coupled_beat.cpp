@@ -227,6 +227,16 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     robin.normal_damping_kPa_ms_per_mm = cfg.get_double("mech.robin_damping_kPa_ms_per_mm");
     h.problem.robin.push_back(robin);
   }
+  if (cfg.get_string("mech.vessel_tether") == "springs") {
+    // The vessels' own compliance instead of a rigid ring: a held ring concentrates the atria's
+    // strain in the cells next to it.
+    RobinCondition tether;
+    tether.surface = {h.vessel_joins, "vessel joins"};
+    tether.normal_stiffness_kPa_per_mm = tether.tangential_stiffness_kPa_per_mm =
+        cfg.get_double("mech.vessel_spring_kPa_per_mm");
+    h.problem.robin.push_back(tether);
+    h.problem.dirichlet.clear();
+  }
   NewtonOptions newton;
   newton.linear_solver = cfg.get_string("mech.linear_solver");
   newton.max_krylov_iterations = cfg.get_int("mech.gmres_max_iterations");
@@ -236,10 +246,6 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   say("heart solid: " + std::to_string(h.problem.mesh.num_cells()) + " P2 tets, " +
       std::to_string(solid.num_dofs()) + " unknowns");
 
-  // Passive inflation to the diastatic pressures.
-  say("inflating to the diastatic pressures in " +
-      std::to_string(cfg.get_int("mech.reload_steps")) +
-      " load steps (minutes on the coarse preset)");
   solid.set_verbose(!quiet); // Newton lines: minutes of silence otherwise
   // Each cavity's volume before and after the inflation: the chambers' passive compliance.
   const char* chamber_names[] = {"lv", "rv", "la", "ra"};
@@ -258,13 +264,17 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   NewmarkOptions newmark;
   newmark.gamma = cfg.get_double("mech.newmark_gamma");
   newmark.beta = 0.25 * (newmark.gamma + 0.5) * (newmark.gamma + 0.5);
+  newmark.rayleigh_at_reference = cfg.get_string("mech.rayleigh_stiffness") == "reference";
   // A restart takes the state after the inflation and the steps so far from its checkpoint.
   const std::string restart_from = cfg.get_string("beat.restart_from");
   std::unique_ptr<io::StateArrays> saved;
   if (!restart_from.empty()) {
     saved = std::make_unique<io::StateArrays>(io::StateArrays::read(restart_from));
     solid.start_dynamics(newmark);
-  } else {
+  } else { // the passive inflation to the diastatic pressures
+    say("inflating to the diastatic pressures in " +
+        std::to_string(cfg.get_int("mech.reload_steps")) +
+        " load steps (minutes on the coarse preset)");
     RunFolder::Stage stage(run, "reload");
     const auto reload_start = std::chrono::steady_clock::now();
     auto set_load = [&](double s) {

@@ -145,8 +145,18 @@ HeartSolid heart_solid(const data::HeartModel& model) {
     return set[faces.triangles(0, f)] && set[faces.triangles(1, f)] && set[faces.triangles(2, f)];
   };
   std::vector<int> sac_node(full.num_points(), -1), sac_of;
-  std::vector<Eigen::Index> sac_faces, epi_faces;
+  std::vector<Eigen::Index> sac_faces, epi_faces, outward_joins, inward_joins;
+  auto in_solid = [&](int f) {
+    return std::all_of(faces.triangles.col(f).begin(), faces.triangles.col(f).end(),
+                       [&](int v) { return new_of_old[v] >= 0; });
+  };
   for (int f = 0; f < faces.size(); ++f) {
+    // Interfaces are owned by the smaller label: the tissue's, or the vessel's against the fat.
+    if (faces.neighbour_label[f] == data::kVesselWall && solved[faces.owner_cell[f]])
+      outward_joins.push_back(f);
+    else if (faces.owner_label[f] == data::kVesselWall && is_solved(faces.neighbour_label[f]) &&
+             in_solid(f))
+      inward_joins.push_back(f);
     if (faces.neighbour_label[f] != -1) continue;
     const int o = faces.owner_label[f];
     if (o == data::kSurroundingTissue && all_on(on_sac, f))
@@ -172,6 +182,10 @@ HeartSolid heart_solid(const data::HeartModel& model) {
   for (size_t j = 0; j < epi_faces.size(); ++j)
     epi.col(static_cast<Eigen::Index>(j)) = faces.triangles.col(epi_faces[j]);
   h.epicardium = renumbered(epi, new_of_old, "the epicardium");
+  IndexMatrix joins(6, static_cast<Eigen::Index>(outward_joins.size() + inward_joins.size()));
+  joins << faces.triangles(Eigen::all, outward_joins),
+      reversed_triangles(faces.triangles(Eigen::all, inward_joins));
+  h.vessel_joins = renumbered(joins, new_of_old, "a vessel join");
   return h;
 }
 

@@ -12,9 +12,9 @@ namespace beatfield {
 // (Usyk 2000 with Gurev 2015 parameters in each cell's fibre/sheet/normal frame), valves and
 // annulus (neo-Hookean 50 kPa) and epicardial fat (2 kPa). The vessel stubs and the surrounding
 // shell are not solved: the nodes where the vessels join the heart are held (the great vessels
-// tether the heart), and the shell's inner surface is the fixed pericardial obstacle. A pressure
-// surface per cavity (its endocardium) and the four closed cavities as FE chambers (LV, RV, LA,
-// RA).
+// tether the heart; `vessel_joins` lets a caller replace that by springs), and the shell's inner
+// surface is the fixed pericardial obstacle. A pressure surface per cavity (its endocardium) and
+// the four closed cavities as FE chambers (LV, RV, LA, RA).
 struct HeartSolid {
   SolidProblem problem;
   std::vector<mechanics::FeChamber> chambers;
@@ -23,6 +23,9 @@ struct HeartSolid {
   Eigen::Matrix3Xd sac_points_mm;
   IndexMatrix sac_triangles;
   IndexMatrix epicardium; // 6-node triangles of the solid facing the sac (solid node ids)
+  // 6-node triangles where the solved tissue meets the vessel walls (solid node ids, oriented
+  // out of the tissue): the held nodes' faces, for a tether by springs instead.
+  IndexMatrix vessel_joins;
 };
 HeartSolid heart_solid(const data::HeartModel& model);
 

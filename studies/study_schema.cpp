@@ -118,6 +118,12 @@ const Schema& study_schema() {
                          "Newmark gamma, beta = (gamma + 1/2)^2 / 4; above 1/2 the scheme damps "
                          "the highest frequencies, which the trapezoidal rule (0.5) leaves to "
                          "ring when the valves switch"));
+    s.add(
+        choice_setting("mech.rayleigh_stiffness", "reference", {"step", "reference"},
+                       "stiffness of the Rayleigh damping: the unloaded tangent at the "
+                       "reference (positive semi-definite: it only dissipates), or the tangent at "
+                       "each step's start (follower pressure and compressive stress can make it "
+                       "indefinite; the coarse heart's atrial systole then stalled at 68.5 ms)"));
     s.add(integer_setting("mech.reload_steps", 4, 1, 1000,
                           "load steps of the passive inflation to the diastatic pressures"));
     s.add(
@@ -139,6 +145,11 @@ const Schema& study_schema() {
            "coupled beat: a checkpoint.h5 of an earlier run of the same model and settings to "
            "continue from (its passive inflation and the steps before are not repeated; the new "
            "run's frames start there, its traces and metrics cover the whole beat)"});
+    s.add(choice_setting("mech.vessel_tether", "held", {"held", "springs"},
+                         "where the great vessels join the heart: nodes held, or springs on the "
+                         "join faces (normal and tangential, mech.vessel_spring_kPa_per_mm)"));
+    s.add(number_setting("mech.vessel_spring_kPa_per_mm", 10.0, "kPa/mm", 1e-6, 1e6,
+                         "vessel tether springs: stiffness per join area"));
     s.add(number_setting("mech.output_every_ms", 5.0, "ms", 0.01, 1e5,
                          "interval of the deforming-heart frames"));
     for (const char* v : {"enddiastatic", "enddiastolic", "endsystolic"})

@@ -7,6 +7,8 @@
 #include "test_helpers.hpp"
 
 #include <gtest/gtest.h>
+#include <map>
+#include <set>
 
 namespace beatfield {
 namespace {
@@ -71,6 +73,42 @@ TEST(HeartMechanics, CoarseModelSolidHasClosedCavitiesAndInwardLoads) {
     facing += (nearest - centre).dot(normal) > 0;
   }
   EXPECT_GT(facing, 0.95 * h.sac_triangles.cols());
+  // The vessel joins: faces of solved cells whose every node is held, pointing out of the tissue
+  // (away from their cell), and on them all but a few held vertices (the rest join a vessel by an
+  // edge or a vertex only).
+  const IndexMatrix& joins = h.vessel_joins;
+  ASSERT_GT(joins.cols(), 100);
+  std::set<int> held(h.problem.dirichlet[0].nodes.begin(), h.problem.dirichlet[0].nodes.end());
+  std::map<std::array<int, 3>, int> cell_of_face;
+  const TetMesh& mesh = h.problem.mesh;
+  for (int c = 0; c < mesh.num_cells(); ++c)
+    for (int skip = 0; skip < 4; ++skip) {
+      std::array<int, 3> f;
+      for (int k = 0, j = 0; k < 4; ++k)
+        if (k != skip) f[j++] = mesh.cells(k, c);
+      std::sort(f.begin(), f.end());
+      cell_of_face[f] = c;
+    }
+  std::set<int> on_joins;
+  int outward = 0;
+  for (Eigen::Index j = 0; j < joins.cols(); ++j) {
+    for (int k = 0; k < 6; ++k) ASSERT_TRUE(held.count(joins(k, j))) << "join face " << j;
+    std::array<int, 3> f = {joins(0, j), joins(1, j), joins(2, j)};
+    on_joins.insert(f.begin(), f.end());
+    std::sort(f.begin(), f.end());
+    const auto it = cell_of_face.find(f);
+    ASSERT_NE(it, cell_of_face.end()) << "join face " << j << " is not a face of a solved cell";
+    Eigen::Vector3d cell_centre = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 4; ++k) cell_centre += X.col(mesh.cells(k, it->second)) / 4;
+    const Eigen::Vector3d a = X.col(joins(0, j)), b = X.col(joins(1, j)), c = X.col(joins(2, j));
+    outward += ((a + b + c) / 3 - cell_centre).dot((b - a).cross(c - a)) > 0;
+  }
+  EXPECT_EQ(outward, joins.cols());
+  std::set<int> held_vertices;
+  for (int c = 0; c < mesh.num_cells(); ++c)
+    for (int k = 0; k < 4; ++k)
+      if (held.count(mesh.cells(k, c))) held_vertices.insert(mesh.cells(k, c));
+  EXPECT_GT(on_joins.size(), 0.9 * held_vertices.size()) << held_vertices.size();
   // A solver builds on it (surfaces are faces of the mesh, every label has a material).
   const SolidSolver solver(h.problem);
   EXPECT_EQ(solver.num_dofs(), 4 * h.problem.mesh.num_points());
