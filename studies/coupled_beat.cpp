@@ -333,6 +333,7 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     regions[data::is_ventricular(static_cast<int>(chamber(0, i))) ? 0 : 1].nodes.push_back(i);
   ElectromechanicsSettings settings;
   settings.dt_ms = cfg.get_double("mech.dt_ms");
+  settings.stretch_rate = cfg.get_string("mech.tension_stretch_rate") == "mechanics";
   ElectromechanicalBeat beat(ep, std::move(regions), mapping, solid, coupling, settings);
   BeatRecord record;
   if (saved) {
@@ -438,16 +439,19 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
       const double t_max = beat.tension_kPa().maxCoeff(&top);
       const double s_min = beat.fibre_stretch().minCoeff(&lo),
                    s_max = beat.fibre_stretch().maxCoeff(&hi);
+      Eigen::Index fast = 0;
+      const double rate = beat.fibre_stretch_rate().cwiseAbs().maxCoeff(&fast);
       std::fprintf(stderr,
                    "coupled beat %.1f ms: %d Newton iterations, %d cuts; EP %.1f s, tension "
                    "%.1f s, mechanics %.1f s, circulation %.2f s; LV %.1f mL at %.1f mmHg; "
                    "tension up to %.1f kPa (label %d), fibre stretch %.3f (label %d) to %.3f "
-                   "(label %d)\n",
+                   "(label %d), |rate| up to %.4f 1/ms (label %d)\n",
                    t, r.newton_iterations, r.cuts, r.ep_s, r.tension_s, r.mechanics_s,
                    r.circulation_s, samples.back().volume_mL[mechanics::ClosedLoopCirculation::LV],
                    samples.back().pressure_mmHg[mechanics::ClosedLoopCirculation::LV], t_max,
                    static_cast<int>(chamber(0, top)), s_min, static_cast<int>(chamber(0, lo)),
-                   s_max, static_cast<int>(chamber(0, hi)));
+                   s_max, static_cast<int>(chamber(0, hi)), rate,
+                   static_cast<int>(chamber(0, fast)));
     }
   }
   run.add_stage_time("ep", ep_s);

@@ -110,7 +110,7 @@ ElectromechanicalStep ElectromechanicalBeat::step() {
       const std::vector<int>& nodes = r.where.nodes;
       for (size_t j = 0; j < nodes.size(); ++j)
         r.cai[j] = cai[nodes[j]], r.stretch[j] = stretch_[nodes[j]],
-        r.rate[j] = stretch_rate_[nodes[j]];
+        r.rate[j] = settings_.stretch_rate ? stretch_rate_[nodes[j]] : 0.0;
       r.where.model->step(static_cast<int>(nodes.size()), ep_.time_ms() - before, r.cai.data(),
                           r.stretch.data(), r.rate.data(), r.states.data(), r.tension.data());
       for (size_t j = 0; j < nodes.size(); ++j) tension_[nodes[j]] = r.tension[j];

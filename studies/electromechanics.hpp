@@ -13,6 +13,10 @@ struct ElectromechanicsSettings {
   double dt_ms = 1.0;    // coupling step: one mechanics step, EP in its own sub-steps inside
   int max_step_cuts = 3; // a failed mechanics step is retried as 2, 4, 8 sub-steps
   double volume_tolerance_mL = 1e-3; // FE against 0D cavity volume
+  // The tension models see the fibre stretch rate of the mechanics (their velocity dependence),
+  // or zero: with the rate one step behind, mesh-scale wall motion can drive it to 30 times the
+  // physiological 1-3 1/s, and the tension follows.
+  bool stretch_rate = true;
 };
 
 struct ElectromechanicalStep {
@@ -50,8 +54,9 @@ public:
 
   ElectromechanicalStep step();
   double time_ms() const { return coupling_.time_ms(); }
-  const Eigen::VectorXd& tension_kPa() const { return tension_; }   // per EP node
-  const Eigen::VectorXd& fibre_stretch() const { return stretch_; } // per EP node
+  const Eigen::VectorXd& tension_kPa() const { return tension_; }             // per EP node
+  const Eigen::VectorXd& fibre_stretch() const { return stretch_; }           // per EP node
+  const Eigen::VectorXd& fibre_stretch_rate() const { return stretch_rate_; } // 1/ms
   mechanics::HemodynamicSample sample() const { return coupling_.sample(); }
   // The whole coupled state (EP, tension models, solid, circulation, the step division) as
   // arrays, to restart a beat from where it was saved.

@@ -118,6 +118,10 @@ const Schema& study_schema() {
                          "Newmark gamma, beta = (gamma + 1/2)^2 / 4; above 1/2 the scheme damps "
                          "the highest frequencies, which the trapezoidal rule (0.5) leaves to "
                          "ring when the valves switch"));
+    s.add(choice_setting("mech.tension_stretch_rate", "zero", {"mechanics", "zero"},
+                         "fibre stretch rate given to the tension models: zero (no velocity "
+                         "dependence of the tension), or the mechanics' (one step behind: on the "
+                         "coarse atria it reached 0.09 1/ms and Rice 2008 then 223 kPa)"));
     s.add(
         choice_setting("mech.rayleigh_stiffness", "reference", {"step", "reference"},
                        "stiffness of the Rayleigh damping: the unloaded tangent at the "
@@ -145,9 +149,10 @@ const Schema& study_schema() {
            "coupled beat: a checkpoint.h5 of an earlier run of the same model and settings to "
            "continue from (its passive inflation and the steps before are not repeated; the new "
            "run's frames start there, its traces and metrics cover the whole beat)"});
-    s.add(choice_setting("mech.vessel_tether", "held", {"held", "springs"},
-                         "where the great vessels join the heart: nodes held, or springs on the "
-                         "join faces (normal and tangential, mech.vessel_spring_kPa_per_mm)"));
+    s.add(choice_setting("mech.vessel_tether", "springs", {"held", "springs"},
+                         "where the great vessels join the heart: springs on the join faces "
+                         "(normal and tangential, mech.vessel_spring_kPa_per_mm), or the nodes "
+                         "held (the cells next to a held ring were crushed, some inverted)"));
     s.add(number_setting("mech.vessel_spring_kPa_per_mm", 10.0, "kPa/mm", 1e-6, 1e6,
                          "vessel tether springs: stiffness per join area"));
     s.add(number_setting("mech.output_every_ms", 5.0, "ms", 0.01, 1e5,
