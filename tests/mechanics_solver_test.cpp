@@ -114,20 +114,31 @@ TEST(SolidPatch, HomogeneousDeformationIsExact) {
   EXPECT_LT(lowest.cell, p.mesh.num_cells());
 }
 
-// Undamped trapezoidal Newmark (beta 1/4, gamma 1/2) on a free oscillating block: total energy
-// and linear momentum are conserved.
-TEST(SolidDynamics, UndampedNewmarkConservesEnergyAndMomentum) {
+// A free neo-Hookean P2 unit block (10 kPa, bulk 100 kPa, 1 mg/mm^3) for the dynamics tests.
+SolidProblem free_block() {
   SolidProblem p;
   p.mesh = make_quadratic(test::perturbed_box(2, 0.2, 5));
   p.materials[1] = {make_law("neo-hookean", {{"mu_kPa", 10}}, "test"), 100, 1.0};
+  return p;
+}
+
+// v = L (X - centre) + (0.05, 0, -0.02) mm/ms at every node, 3 per node.
+Eigen::VectorXd affine_velocity(const TetMesh& mesh, const Eigen::Matrix3d& L) {
+  Eigen::VectorXd v(3 * mesh.num_points());
+  for (int n = 0; n < mesh.num_points(); ++n)
+    v.segment<3>(3 * n) =
+        L * (mesh.points.col(n) - Eigen::Vector3d::Constant(0.5)) + Eigen::Vector3d(0.05, 0, -0.02);
+  return v;
+}
+
+// Undamped trapezoidal Newmark (beta 1/4, gamma 1/2) on a free oscillating block: total energy
+// and linear momentum are conserved.
+TEST(SolidDynamics, UndampedNewmarkConservesEnergyAndMomentum) {
+  const SolidProblem p = free_block();
   SolidSolver solver(p);
-  Eigen::VectorXd v0(3 * p.mesh.num_points());
-  for (int n = 0; n < p.mesh.num_points(); ++n) {
-    const Eigen::Vector3d X = p.mesh.points.col(n) - Eigen::Vector3d::Constant(0.5);
-    v0.segment<3>(3 * n) =
-        Eigen::Vector3d(0.2 * X.x() + 0.1 * X.y(), 0.1 * X.x() - 0.1 * X.y(), 0.15 * X.z()) +
-        Eigen::Vector3d(0.05, 0, -0.02);
-  }
+  Eigen::Matrix3d L;
+  L << 0.2, 0.1, 0, 0.1, -0.1, 0, 0, 0, 0.15;
+  const Eigen::VectorXd v0 = affine_velocity(p.mesh, L);
   NewmarkOptions nm;
   nm.rayleigh_mass_per_ms = nm.rayleigh_stiffness_ms = 0;
   solver.start_dynamics(nm, v0);
@@ -165,19 +176,13 @@ TEST(SolidDynamics, UndampedNewmarkConservesEnergyAndMomentum) {
 // dissipation), kinetic plus strain energy falls at every step (measured: by at least 1.2e-3 of
 // the initial energy per step, to 63% of it over 100 steps) and the momentum is kept (rigid
 // translations are in the damping's null space). A damping of the wrong sign, or one that took the
-// loads' or the deformed state's tangent, would break one of these.
+// loads' tangent, would break one of these; on this free block the step-start tangent passes too.
 TEST(SolidDynamics, ReferenceRayleighDampingOnlyDissipates) {
-  SolidProblem p;
-  p.mesh = make_quadratic(test::perturbed_box(2, 0.2, 5));
-  p.materials[1] = {make_law("neo-hookean", {{"mu_kPa", 10}}, "test"), 100, 1.0};
+  const SolidProblem p = free_block();
   SolidSolver solver(p);
-  Eigen::VectorXd v0(3 * p.mesh.num_points());
-  for (int n = 0; n < p.mesh.num_points(); ++n) {
-    const Eigen::Vector3d X = p.mesh.points.col(n) - Eigen::Vector3d::Constant(0.5);
-    v0.segment<3>(3 * n) = Eigen::Vector3d(0.6 * X.x() - 0.8 * X.y(), 0.8 * X.x() - 0.3 * X.y(),
-                                           0.5 * X.z() + 0.2 * X.x()) +
-                           Eigen::Vector3d(0.05, 0, -0.02);
-  }
+  Eigen::Matrix3d L;
+  L << 0.6, -0.8, 0, 0.8, -0.3, 0, 0.2, 0, 0.5;
+  const Eigen::VectorXd v0 = affine_velocity(p.mesh, L);
   NewmarkOptions nm;
   nm.rayleigh_mass_per_ms = 0, nm.rayleigh_stiffness_ms = 0.02, nm.rayleigh_at_reference = true;
   solver.start_dynamics(nm, v0);

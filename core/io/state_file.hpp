@@ -15,7 +15,6 @@ public:
     arrays_[key] = std::vector<double>(v.data(), v.data() + v.size());
   }
   void put(const std::string& key, double value) { arrays_[key] = {value}; }
-  bool has(const std::string& key) const { return arrays_.count(key) > 0; }
   // The array under `key`, of `size` values unless size < 0; a FileError naming the file and the
   // key when it is missing or of another size.
   const std::vector<double>& get(const std::string& key, long size = -1) const;
