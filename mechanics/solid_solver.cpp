@@ -23,6 +23,7 @@ using Clock = std::chrono::steady_clock;
 struct SolidSolver::Evaluation {
   Eigen::VectorXd residual;
   SparseMatrix tangent;
+  bool has_tangent = false; // the tangent is only assembled where a factorization needs it
   double energy_uJ = 0;
   // Volume-coupled Newton only: V_FE - V_target (mm^3), dV_FE/du and dR/dp per coupled surface
   // (zero at fixed dofs), dV_target/dp (mm^3/kPa).
@@ -301,10 +302,11 @@ bool SolidSolver::evaluate(const Eigen::VectorXd& state, bool with_matrix, Evalu
 }
 
 // Fixed dofs: identity rows and columns, zero residual (increments keep the prescribed values).
-void SolidSolver::apply_dirichlet(SparseMatrix& K, Eigen::VectorXd& r) const {
-  for (int j = 0; j < K.outerSize(); ++j)
-    for (SparseMatrix::InnerIterator it(K, j); it; ++it)
-      if (fixed_[j] || fixed_[it.row()]) it.valueRef() = it.row() == j ? 1.0 : 0.0;
+void SolidSolver::apply_dirichlet(SparseMatrix* K, Eigen::VectorXd& r) const {
+  if (K)
+    for (int j = 0; j < K->outerSize(); ++j)
+      for (SparseMatrix::InnerIterator it(*K, j); it; ++it)
+        if (fixed_[j] || fixed_[it.row()]) it.valueRef() = it.row() == j ? 1.0 : 0.0;
   for (int i = 0; i < r.size(); ++i)
     if (fixed_[i]) r[i] = 0;
 }
@@ -342,11 +344,18 @@ NewtonReport SolidSolver::newton(const EvaluationFunction& eval, const VolumeCou
   Eigen::VectorXd p = coupling ? *pressures_kPa : Eigen::VectorXd();
   const std::vector<double> pressures_before = pressure_kPa_;
   Evaluation ev, trial;
-  auto evaluate_timed = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& q, Evaluation& e) {
+  // GMRES multiplies by the current tangent; a direct solve needs one only to factorize, and
+  // the residual alone costs about a tenth of residual and tangent on the coarse heart.
+  const bool tangent_always = options_.linear_solver == "block" ||
+                              options_.linear_solver == "umfpack-gmres" ||
+                              !options_.reuse_factorization;
+  auto evaluate_timed = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& q, Evaluation& e,
+                            bool with_tangent) {
     const auto t0 = Clock::now();
     for (int k = 0; k < m; ++k) pressure_kPa_[coupling->surfaces[k]] = q[k];
-    const bool ok = eval(x, true, e);
-    if (ok) apply_dirichlet(e.tangent, e.residual);
+    const bool ok = eval(x, with_tangent, e);
+    e.has_tangent = ok && with_tangent;
+    if (ok) apply_dirichlet(with_tangent ? &e.tangent : nullptr, e.residual);
     if (ok && coupling) add_volume_terms(x, q, *coupling, e);
     rep.assembly_seconds += seconds_since(t0);
     return ok;
@@ -356,7 +365,15 @@ NewtonReport SolidSolver::newton(const EvaluationFunction& eval, const VolumeCou
     pressure_kPa_ = pressures_before;
     return rep;
   };
-  if (!evaluate_timed(u, p, ev)) return failed("an element is inverted at the start of the solve");
+  const bool stale_first = factorized_ && options_.reuse_factorization && !refactorize_;
+  if (!evaluate_timed(u, p, ev, tangent_always || !stale_first))
+    return failed("an element is inverted at the start of the solve");
+  // The tangent at the current iterate, assembled when a factorization is due.
+  auto with_tangent = [&](Evaluation& e) -> const SparseMatrix& {
+    if (!e.has_tangent && !evaluate_timed(u, p, e, true))
+      throw Error("an element inverted at an accepted iterate");
+    return e.tangent;
+  };
   const double tolerance =
       std::max(options_.absolute_tolerance, options_.relative_tolerance * ev.residual.norm());
   // Residual against tolerance (1 at convergence), the volume mismatch included when coupled.
@@ -465,7 +482,7 @@ NewtonReport SolidSolver::newton(const EvaluationFunction& eval, const VolumeCou
       const auto t0 = Clock::now();
       try {
         if (!stale) {
-          factorize(ev.tangent);
+          factorize(with_tangent(ev));
           ++rep.factorizations;
         }
         direction([this](const Eigen::VectorXd& b, Eigen::VectorXd& x) { solve_factorized(b, x); },
@@ -476,7 +493,7 @@ NewtonReport SolidSolver::newton(const EvaluationFunction& eval, const VolumeCou
       rep.solve_seconds += seconds_since(t0);
       if (stale) {
         const Eigen::VectorXd trial_u = u + du, trial_p = coupling ? Eigen::VectorXd(p + dp) : p;
-        if (evaluate_timed(trial_u, trial_p, trial) &&
+        if (evaluate_timed(trial_u, trial_p, trial, tangent_always) &&
             merit(trial) < options_.reuse_contraction * r) {
           u = trial_u, p = trial_p;
           std::swap(ev, trial);
@@ -506,7 +523,7 @@ NewtonReport SolidSolver::newton(const EvaluationFunction& eval, const VolumeCou
     for (int h = 0; h <= options_.line_search_halvings; ++h, alpha *= 0.5) {
       const Eigen::VectorXd trial_u = u + alpha * du,
                             trial_p = coupling ? Eigen::VectorXd(p + alpha * dp) : p;
-      if (!evaluate_timed(trial_u, trial_p, trial)) continue;
+      if (!evaluate_timed(trial_u, trial_p, trial, tangent_always)) continue;
       if (acceptable(trial) || h == options_.line_search_halvings) {
         u = trial_u, p = trial_p;
         std::swap(ev, trial);
@@ -720,7 +737,7 @@ void SolidSolver::start_dynamics(const NewmarkOptions& options, const Eigen::Vec
   Eigen::VectorXd rhs = -(ev.residual + newmark_.rayleigh_mass_per_ms * (mass_ * v_) +
                           newmark_.rayleigh_stiffness_ms * (ev.tangent * v_) + robin_damping_ * v_);
   SparseMatrix M = mass_;
-  apply_dirichlet(M, rhs);
+  apply_dirichlet(&M, rhs);
   // The pressure has no inertia: its rows are identities with zero acceleration.
   for (int j = 0; j < M.outerSize(); ++j)
     for (SparseMatrix::InnerIterator it(M, j); it; ++it)
@@ -782,7 +799,7 @@ NewtonReport SolidSolver::newmark_step(double dt, const Eigen::VectorXd* guess,
     damping_state_ = u_n;
   }
   auto eval = [&](const Eigen::VectorXd& u, bool with_matrix, Evaluation& e) {
-    if (!evaluate(u, true, e)) return false;
+    if (!evaluate(u, with_matrix, e)) return false;
     const Eigen::VectorXd a = c0 * (u - u_pred);
     const Eigen::VectorXd v = v_pred + nm.gamma * dt * a;
     e.residual += mass_ * a + damping_ * v;

@@ -168,7 +168,7 @@ public:
 private:
   struct Evaluation;
   bool evaluate(const Eigen::VectorXd& u, bool with_matrix, Evaluation& out) const;
-  void apply_dirichlet(SparseMatrix& K, Eigen::VectorXd& r) const;
+  void apply_dirichlet(SparseMatrix* K, Eigen::VectorXd& r) const;
   void impose_prescribed(Eigen::VectorXd& u) const;
   using EvaluationFunction = std::function<bool(const Eigen::VectorXd&, bool, Evaluation&)>;
   NewtonReport newton(const EvaluationFunction& eval, const VolumeCoupling* coupling = nullptr,
