@@ -32,7 +32,9 @@ std::vector<CardiacPhase> cardiac_phases(const std::vector<HemodynamicSample>& s
     CardiacPhase p;
     if (s.flows.aortic > open)
       p = CardiacPhase::Ejection;
-    else if (s.flows.mitral > open)
+    else if (s.flows.mitral > open || s.pressure_mmHg[ClosedLoopCirculation::LV] <=
+                                          s.pressure_mmHg[ClosedLoopCirculation::LA])
+      // Diastasis (open mitral valve, no flow) is part of filling.
       p = s.atria_active ? CardiacPhase::AtrialContraction : CardiacPhase::Filling;
     else if (last == CardiacPhase::Ejection || last == CardiacPhase::IsovolumicRelaxation)
       p = CardiacPhase::IsovolumicRelaxation;

@@ -17,9 +17,10 @@ struct HemodynamicSample {
   bool atria_active = false; // atrial contraction under way
 };
 
-// The left heart's phases, from its valve flows (a valve counts as open above 1 mL/s) and the
-// atrial activation: filling with the atria contracting is atrial contraction; both valves
-// closed is isovolumic contraction after filling and isovolumic relaxation after ejection.
+// The left heart's phases, from its valve flows (a valve counts as open above 1 mL/s), pressures
+// and the atrial activation: filling (or diastasis, the LV not above the LA) with the atria
+// contracting is atrial contraction; both valves closed with the LV above the LA is isovolumic
+// contraction after filling and isovolumic relaxation after ejection.
 enum class CardiacPhase {
   AtrialContraction,
   IsovolumicContraction,

@@ -23,6 +23,10 @@
 namespace beatfield {
 namespace {
 
+// Mean atrial active tension above which the atria count as contracting (a few % of the atrial
+// twitch's peak; diastolic tension is zero).
+constexpr double kAtrialSystoleTension_kPa = 1.0;
+
 // Solid vertices of cells of label a that are also vertices of cells of labels b (and c).
 std::vector<int> shared_vertices(const TetMesh& m, int a, int b, int c = -1) {
   std::vector<int> mask(m.num_points(), 0);
@@ -210,7 +214,10 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   run.add_stage_time("ep_preparation", heart.preparation_seconds());
   ep::MonodomainSolver& ep = heart.solver();
 
-  HeartSolid h = heart_solid(model);
+  PassiveTissue passive;
+  passive.valve_mu_kPa = cfg.get_double("mech.valve_mu_kPa");
+  passive.fat_mu_kPa = cfg.get_double("mech.fat_mu_kPa");
+  HeartSolid h = heart_solid(model, passive);
   const std::string pericardium = cfg.get_string("mech.pericardium");
   if (pericardium == "contact") {
     ContactCondition contact;
@@ -334,14 +341,23 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   ElectromechanicsSettings settings;
   settings.dt_ms = cfg.get_double("mech.dt_ms");
   settings.stretch_rate = cfg.get_string("mech.tension_stretch_rate") == "mechanics";
+  const std::vector<int> atrial_nodes = regions[1].nodes;
   ElectromechanicalBeat beat(ep, std::move(regions), mapping, solid, coupling, settings);
+  // Atrial systole from the FE atria's own tension (the 0D loop's atrial timing is not theirs).
+  auto sample = [&] {
+    mechanics::HemodynamicSample s = beat.sample();
+    double sum = 0;
+    for (int i : atrial_nodes) sum += beat.tension_kPa()[i];
+    s.atria_active = sum > kAtrialSystoleTension_kPa * std::max<size_t>(1, atrial_nodes.size());
+    return s;
+  };
   BeatRecord record;
   if (saved) {
     beat.load_state(*saved);
     record.load(*saved);
     say("restarted from " + restart_from + " at " + std::to_string(beat.time_ms()) + " ms");
   } else {
-    record.samples = {beat.sample()};
+    record.samples = {sample()};
   }
   const double checkpoint_every = cfg.get_double("beat.checkpoint_every_ms");
   auto write_checkpoint = [&] {
@@ -405,7 +421,7 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
       failure = r.failure;
       break;
     }
-    samples.push_back(beat.sample());
+    samples.push_back(sample());
     const double t = beat.time_ms();
     const Eigen::Matrix3Xd x = solid.current_points();
     record.avpd_lv_mm = std::max(record.avpd_lv_mm, motion.descent(motion.lv(), x_start, x));

@@ -79,7 +79,7 @@ std::vector<int> anchored_cells(const TetMesh& mesh) {
 
 } // namespace
 
-HeartSolid heart_solid(const data::HeartModel& model) {
+HeartSolid heart_solid(const data::HeartModel& model, const PassiveTissue& passive) {
   using C = mechanics::ClosedLoopCirculation;
   HeartSolid h;
   SolidProblem& p = h.problem;
@@ -101,8 +101,8 @@ HeartSolid heart_solid(const data::HeartModel& model) {
   };
   for (int l : {data::kLvMyocardium, data::kRvMyocardium, data::kLaMyocardium, data::kRaMyocardium})
     p.materials[l] = {myocardium, 1000};
-  p.materials[data::kValvePlane] = {neo(50), 1000};
-  p.materials[data::kEpicardialFat] = {neo(2), 1000};
+  p.materials[data::kValvePlane] = {neo(passive.valve_mu_kPa), 1000};
+  p.materials[data::kEpicardialFat] = {neo(passive.fat_mu_kPa), 1000};
   const Eigen::Matrix3Xd f = p.mesh.cell_data.at("fibre"), s = p.mesh.cell_data.at("sheet"),
                          n = p.mesh.cell_data.at("normal");
   p.frame = [f, s, n](int cell, const Eigen::Vector3d&) {

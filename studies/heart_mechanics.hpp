@@ -8,9 +8,15 @@
 
 namespace beatfield {
 
+// Shear moduli of the heart's passive tissue (neo-Hookean).
+struct PassiveTissue {
+  double valve_mu_kPa = 50; // valve plane and annulus
+  double fat_mu_kPa = 2;    // epicardial fat
+};
+
 // The solid of a heart model's mechanics mesh, solved on the cardiac tissue alone: myocardium
 // (Usyk 2000 with Gurev 2015 parameters in each cell's fibre/sheet/normal frame), valves and
-// annulus (neo-Hookean 50 kPa) and epicardial fat (2 kPa). The vessel stubs and the surrounding
+// annulus and epicardial fat (neo-Hookean, `PassiveTissue`). The vessel stubs and the surrounding
 // shell are not solved: the nodes where the vessels join the heart are held (the great vessels
 // tether the heart; `vessel_joins` lets a caller replace that by springs), and the shell's inner
 // surface is the fixed pericardial obstacle. A pressure surface per cavity (its endocardium) and
@@ -27,7 +33,7 @@ struct HeartSolid {
   // out of the tissue): the held nodes' faces, for a tether by springs instead.
   IndexMatrix vessel_joins;
 };
-HeartSolid heart_solid(const data::HeartModel& model);
+HeartSolid heart_solid(const data::HeartModel& model, const PassiveTissue& passive = {});
 
 // Diastatic pressures (mmHg) of the solid's pressure surfaces in their order (LV, RV, LA, RA):
 // the reference study's reload targets for the ventricles, and each atrium at its ventricle's

@@ -155,6 +155,10 @@ const Schema& study_schema() {
                          "held (the cells next to a held ring were crushed, some inverted)"));
     s.add(number_setting("mech.vessel_spring_kPa_per_mm", 10.0, "kPa/mm", 1e-6, 1e6,
                          "vessel tether springs: stiffness per join area"));
+    s.add(number_setting("mech.valve_mu_kPa", 50.0, "kPa", 1e-3, 1e5,
+                         "shear modulus of the valve plane and annulus (neo-Hookean)"));
+    s.add(number_setting("mech.fat_mu_kPa", 2.0, "kPa", 1e-3, 1e5,
+                         "shear modulus of the epicardial fat (neo-Hookean)"));
     s.add(number_setting("mech.output_every_ms", 5.0, "ms", 0.01, 1e5,
                          "interval of the deforming-heart frames"));
     for (const char* v : {"enddiastatic", "enddiastolic", "endsystolic"})
