@@ -228,11 +228,14 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     h.problem.contact.push_back(contact);
   } else if (pericardium == "robin") {
     // Normal springs and dashpots on the epicardium facing the sac (Pfaller et al. 2019).
-    RobinCondition robin;
-    robin.surface = {h.epicardium, "epicardium"};
-    robin.normal_stiffness_kPa_per_mm = cfg.get_double("mech.robin_normal_kPa_per_mm");
-    robin.normal_damping_kPa_ms_per_mm = cfg.get_double("mech.robin_damping_kPa_ms_per_mm");
-    h.problem.robin.push_back(robin);
+    const double k = cfg.get_double("mech.robin_normal_kPa_per_mm"),
+                 c = cfg.get_double("mech.robin_damping_kPa_ms_per_mm");
+    if (cfg.get_string("mech.robin_extent") == "epicardium") {
+      h.problem.robin.push_back({{h.epicardium, "epicardium"}, k, 0, c, 0});
+    } else {
+      for (const EpicardialBand& b : apex_to_base_bands(h, model, 10))
+        h.problem.robin.push_back({{b.faces, "epicardium"}, b.scale * k, 0, b.scale * c, 0});
+    }
   }
   if (cfg.get_string("mech.vessel_tether") == "springs") {
     // The vessels' own compliance instead of a rigid ring: a held ring concentrates the atria's
@@ -247,6 +250,7 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   NewtonOptions newton;
   newton.linear_solver = cfg.get_string("mech.linear_solver");
   newton.max_krylov_iterations = cfg.get_int("mech.gmres_max_iterations");
+  newton.krylov_tolerance = cfg.get_double("mech.gmres_tolerance");
   newton.absolute_tolerance = cfg.get_double("mech.newton_tolerance_mN");
   newton.relative_tolerance = 1e-6;
   SolidSolver solid(h.problem, newton);

@@ -189,4 +189,29 @@ HeartSolid heart_solid(const data::HeartModel& model, const PassiveTissue& passi
   return h;
 }
 
+std::vector<EpicardialBand> apex_to_base_bands(const HeartSolid& h, const data::HeartModel& model,
+                                               int bands) {
+  const TetMesh& m = h.problem.mesh;
+  auto height = [&](int node) { return (m.points.col(node) - model.apex_mm).dot(model.long_axis); };
+  double base = 0;
+  int n = 0;
+  for (int c = 0; c < m.num_cells(); ++c)
+    if (m.labels[c] == data::kValvePlane)
+      for (int k = 0; k < 4; ++k) base += height(m.cells(k, c)), ++n;
+  if (n == 0) throw Error("heart mechanics: the solid has no valve plane to taper the springs to");
+  base /= n;
+  std::vector<std::vector<Eigen::Index>> members(static_cast<size_t>(bands));
+  for (Eigen::Index f = 0; f < h.epicardium.cols(); ++f) {
+    const double z =
+        (height(h.epicardium(0, f)) + height(h.epicardium(1, f)) + height(h.epicardium(2, f))) /
+        (3 * base);
+    if (z < 1) members[static_cast<size_t>(std::clamp(int(z * bands), 0, bands - 1))].push_back(f);
+  }
+  std::vector<EpicardialBand> out;
+  for (int b = 0; b < bands; ++b)
+    if (!members[size_t(b)].empty())
+      out.push_back({h.epicardium(Eigen::all, members[size_t(b)]), 1 - (b + 0.5) / bands});
+  return out;
+}
+
 } // namespace beatfield

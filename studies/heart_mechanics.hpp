@@ -35,6 +35,18 @@ struct HeartSolid {
 };
 HeartSolid heart_solid(const data::HeartModel& model, const PassiveTissue& passive = {});
 
+// The epicardium in `bands` bands of equal height along the long axis, from the apex to the
+// valve plane's mean height, each with the scale 1 - (band centre height) / (valve plane height):
+// pericardial springs that hold the apex and let the base descend (Strocchi et al. 2020 scaled
+// them from 1 at the apex to 0 at the base). Faces above the valve plane (atria, vessels) are in
+// no band.
+struct EpicardialBand {
+  IndexMatrix faces; // 6-node triangles (solid node ids)
+  double scale = 0;
+};
+std::vector<EpicardialBand> apex_to_base_bands(const HeartSolid& h, const data::HeartModel& model,
+                                               int bands);
+
 // Diastatic pressures (mmHg) of the solid's pressure surfaces in their order (LV, RV, LA, RA):
 // the reference study's reload targets for the ventricles, and each atrium at its ventricle's
 // pressure (at diastasis the atrioventricular valves are open and carry no flow; with the atria

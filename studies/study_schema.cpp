@@ -109,6 +109,9 @@ const Schema& study_schema() {
     s.add(integer_setting("mech.gmres_max_iterations", 40, 2, 1000,
                           "umfpack-gmres and block: GMRES iteration cap; a quarter of it used "
                           "makes the next Newton iteration refactorize"));
+    s.add(number_setting("mech.gmres_tolerance", 1e-8, "", 1e-14, 0.5,
+                         "umfpack-gmres and block: GMRES relative residual per Newton step (an "
+                         "inexact Newton step contracts the residual by about this factor)"));
     s.add(choice_setting("mech.tension_model", "land2017", ep::tension_model_ids(),
                          "active tension model at the ventricular EP nodes"));
     s.add(choice_setting("mech.atrial_tension_model", "rice2008", ep::tension_model_ids(),
@@ -140,6 +143,10 @@ const Schema& study_schema() {
                          "pericardium contact: penalty of the epicardium against the sac"));
     s.add(number_setting("mech.robin_normal_kPa_per_mm", 1.0, "kPa/mm", 0, 1e6,
                          "pericardium robin: normal spring stiffness per epicardial area"));
+    s.add(choice_setting("mech.robin_extent", "epicardium", {"epicardium", "apex-to-base"},
+                         "pericardium robin: springs on the whole epicardium facing the sac, or "
+                         "on the ventricles' only, scaled from 1 at the apex to 0 at the valve "
+                         "plane (Strocchi et al. 2020)"));
     s.add(number_setting("mech.robin_damping_kPa_ms_per_mm", 5.0, "kPa ms/mm", 0, 1e6,
                          "pericardium robin: normal dashpot per epicardial area"));
     s.add(number_setting("beat.checkpoint_every_ms", 10.0, "ms", 0, 1e5,

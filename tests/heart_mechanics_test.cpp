@@ -114,5 +114,49 @@ TEST(HeartMechanics, CoarseModelSolidHasClosedCavitiesAndInwardLoads) {
   EXPECT_EQ(solver.num_dofs(), 4 * h.problem.mesh.num_points());
 }
 
+// The tapered pericardial springs: each band's faces lie at their band's height between the
+// apex and the valve plane, with the scale falling linearly from the apex; no face is in two
+// bands; the ventricles' epicardium is covered and the atria's is not.
+TEST(HeartMechanics, PericardialBandsTaperFromApexToValvePlane) {
+  const data::HeartModel& model = test::coarse_model();
+  const HeartSolid h = heart_solid(model);
+  const int n = 10;
+  const std::vector<EpicardialBand> bands = apex_to_base_bands(h, model, n);
+  ASSERT_GE(bands.size(), 8u);
+  const TetMesh& m = h.problem.mesh;
+  auto height = [&](int v) { return (m.points.col(v) - model.apex_mm).dot(model.long_axis); };
+  double base = 0;
+  int count = 0;
+  for (int c = 0; c < m.num_cells(); ++c)
+    if (m.labels[c] == data::kValvePlane)
+      for (int k = 0; k < 4; ++k) base += height(m.cells(k, c)), ++count;
+  base /= count;
+  std::set<std::array<int, 3>> seen;
+  double last_scale = 2;
+  for (const EpicardialBand& b : bands) {
+    EXPECT_LT(b.scale, last_scale);
+    last_scale = b.scale;
+    const double lo = (1 - b.scale - 0.5 / n) * base, hi = (1 - b.scale + 0.5 / n) * base;
+    for (Eigen::Index f = 0; f < b.faces.cols(); ++f) {
+      const double z = (height(b.faces(0, f)) + height(b.faces(1, f)) + height(b.faces(2, f))) / 3;
+      EXPECT_GE(z, lo - 1e-9);
+      EXPECT_LT(z, hi + 1e-9);
+      EXPECT_TRUE(seen.insert({b.faces(0, f), b.faces(1, f), b.faces(2, f)}).second);
+    }
+  }
+  // Which chambers' tissue the banded faces belong to: ventricles (and fat over them), no atria.
+  std::map<int, int> label_of_node;
+  for (int c = 0; c < m.num_cells(); ++c)
+    for (int k = 0; k < 4; ++k) label_of_node[m.cells(k, c)] = m.labels[c];
+  int atrial = 0;
+  for (const auto& f : seen)
+    atrial += label_of_node[f[0]] == data::kLaMyocardium &&
+              label_of_node[f[1]] == data::kLaMyocardium &&
+              label_of_node[f[2]] == data::kLaMyocardium;
+  EXPECT_EQ(atrial, 0);
+  EXPECT_GT(seen.size(), 0.3 * h.epicardium.cols());
+  EXPECT_LT(seen.size(), h.epicardium.cols());
+}
+
 } // namespace
 } // namespace beatfield
