@@ -42,7 +42,8 @@ struct ContactObstacle::Tree {
   AabbTree tree;
 };
 
-ContactObstacle::ContactObstacle(const ContactCondition& c) : tree_(std::make_unique<Tree>()) {
+ContactObstacle::ContactObstacle(const ContactCondition& c, const Eigen::Matrix3Xd& reference_mm)
+    : tree_(std::make_unique<Tree>()) {
   const auto& p = c.obstacle_points_mm;
   const IndexMatrix& t = c.obstacle_triangles;
   if (t.cols() == 0) throw Error("contact: the obstacle of '" + c.surface.name + "' is empty");
@@ -54,6 +55,25 @@ ContactObstacle::ContactObstacle(const ContactCondition& c) : tree_(std::make_un
   tree_->tree.insert(tree_->triangles.cbegin(), tree_->triangles.cend());
   tree_->tree.build();
   tree_->tree.accelerate_distance_queries();
+  const IndexMatrix& st = c.surface.triangles;
+  for (Eigen::Index tri = 0; tri < st.cols(); ++tri) {
+    Eigen::Matrix<double, 3, 6> xt;
+    for (int a = 0; a < 6; ++a) xt.col(a) = reference_mm.col(st(a, tri));
+    const std::vector<SurfacePointData> qs = surface_points(xt);
+    points_ = static_cast<int>(qs.size());
+    for (const SurfacePointData& q : qs) {
+      const Eigen::Vector3d xs = xt * q.N;
+      Eigen::Vector3d xm, n;
+      closest(xs, xm, n);
+      // Free of force at the reference: touching begins a smoothing width beyond it. Points less
+      // than half the clearance from the obstacle there (at its edges and openings, where the
+      // closest triangle and so the gap jump as the point moves) take no part.
+      const double g = (xs - xm).dot(n);
+      touch_gap_.push_back(c.clearance_mm > 0 && g < 0.5 * c.clearance_mm
+                               ? -std::numeric_limits<double>::infinity()
+                               : std::min(c.clearance_mm, g - c.smoothing_mm));
+    }
+  }
 }
 
 ContactObstacle::~ContactObstacle() = default;
@@ -80,11 +100,13 @@ ContactSummary add_contact_forces(const ContactCondition& c, const ContactObstac
     for (int a = 0; a < 6; ++a) xt.col(a) = x.col(st(a, t));
     Eigen::Matrix<double, 18, 18> Kt = Eigen::Matrix<double, 18, 18>::Zero();
     bool touched = false;
-    for (const SurfacePointData& q : surface_points(xt)) {
+    const std::vector<SurfacePointData> qs = surface_points(xt);
+    for (size_t iq = 0; iq < qs.size(); ++iq) {
+      const SurfacePointData& q = qs[iq];
       const Eigen::Vector3d xs = xt * q.N;
       Eigen::Vector3d xm, n;
       obstacle.closest(xs, xm, n);
-      const double gap = (xs - xm).dot(n);
+      const double gap = (xs - xm).dot(n) - obstacle.touch_gap_mm(t, static_cast<int>(iq));
       summary.min_gap_mm = std::min(summary.min_gap_mm, gap);
       const double phi = smoothed_penetration_mm(gap, eps);
       if (phi == 0) continue;

@@ -15,21 +15,27 @@ double smoothed_penetration_mm(double gap_mm, double smoothing_mm);
 double smoothed_penetration_slope(double gap_mm, double smoothing_mm); // d phi / d g
 
 struct ContactSummary {
-  double min_gap_mm = 0;     // over the surface's quadrature points (negative: penetration)
+  double min_gap_mm = 0;     // over the quadrature points, from touching (negative: penetration)
   double total_force_mN = 0; // |sum of the contact forces on the solid|
 };
 
 // The obstacle of a contact condition in a CGAL AABB tree, built once.
 class ContactObstacle {
 public:
-  explicit ContactObstacle(const ContactCondition& contact);
+  // `reference_mm` (3 x nodes): the solid's reference positions, which set the gap at which
+  // each surface quadrature point touches: min(clearance, reference gap - smoothing).
+  ContactObstacle(const ContactCondition& contact, const Eigen::Matrix3Xd& reference_mm);
   ~ContactObstacle();
   // Closest obstacle point to x and the outward normal of its triangle.
   void closest(const Eigen::Vector3d& x, Eigen::Vector3d& point, Eigen::Vector3d& normal) const;
+  // Gap (mm) of quadrature point q of surface triangle t at which contact begins.
+  double touch_gap_mm(Eigen::Index t, int q) const { return touch_gap_[size_t(t) * points_ + q]; }
 
 private:
   struct Tree;
   std::unique_ptr<Tree> tree_;
+  std::vector<double> touch_gap_;
+  int points_ = 0; // quadrature points per triangle
 };
 
 // Frictionless penalty contact at the current positions x (3 x nodes): at each quadrature point

@@ -52,6 +52,11 @@ struct ContactCondition {
   IndexMatrix obstacle_triangles; // 3 x n
   double penalty_kPa_per_mm = 200;
   double smoothing_mm = 0.05;
+  // The solid is held this far from the obstacle (mm), or where its reference gap is smaller at
+  // that gap less the smoothing: the reference configuration is free of contact forces. Points
+  // closer than half the clearance at the reference (the obstacle's edges and openings) are left
+  // out.
+  double clearance_mm = 0;
 };
 
 // Everything that defines a solid: reference P2 mesh (mm), materials by cell label, the local

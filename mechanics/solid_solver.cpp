@@ -91,7 +91,7 @@ SolidSolver::SolidSolver(SolidProblem problem, NewtonOptions options)
     surface_owner_.push_back(triangle_owners(mesh, s.triangles, s.name));
   for (const auto& k : problem_.contact) {
     contact_owner_.push_back(triangle_owners(mesh, k.surface.triangles, k.surface.name));
-    contact_obstacle_.push_back(std::make_unique<ContactObstacle>(k));
+    contact_obstacle_.push_back(std::make_unique<ContactObstacle>(k, mesh.points));
   }
   robin_stiffness_ = pattern_.zero_matrix();
   robin_damping_ = pattern_.zero_matrix();
@@ -743,6 +743,13 @@ void SolidSolver::start_dynamics(const NewmarkOptions& options, const Eigen::Vec
     for (SparseMatrix::InnerIterator it(M, j); it; ++it)
       if (j % kSolidDofs == 3 || it.row() % kSolidDofs == 3) it.valueRef() = it.row() == j;
   for (int i = 3; i < rhs.size(); i += kSolidDofs) rhs[i] = 0;
+  // At rest in equilibrium (a converged static solve) the acceleration is zero: M^-1 of the
+  // solver's leftover residual would only amplify it in the low-mass modes of slivers (on the
+  // coarse heart a first guess of 2271 mN and 7 factorizations for the first step).
+  if (rhs.norm() <= options_.absolute_tolerance) {
+    a_ = Eigen::VectorXd::Zero(num_dofs());
+    return;
+  }
   auto mass_solver = make_linear_solver({"cholmod"});
   mass_solver->compute(M);
   mass_solver->solve(rhs, a_);
@@ -839,6 +846,16 @@ Eigen::VectorXd SolidSolver::mass_times(const Eigen::VectorXd& v3) const {
   for (int n = 0; n < problem_.mesh.num_points(); ++n)
     r.segment<3>(3 * n) = Mv.segment<3>(kSolidDofs * n);
   return r;
+}
+
+void SolidSolver::add_contact(const ContactCondition& contact, const Eigen::Matrix3Xd& at_mm) {
+  if (at_mm.cols() != problem_.mesh.num_points())
+    throw Error("mechanics: contact '" + contact.surface.name + "' needs a position per node");
+  contact_owner_.push_back(
+      triangle_owners(problem_.mesh, contact.surface.triangles, contact.surface.name));
+  contact_obstacle_.push_back(std::make_unique<ContactObstacle>(contact, at_mm));
+  problem_.contact.push_back(contact);
+  factorized_ = false; // the tangent gains the contact terms
 }
 
 ContactSummary SolidSolver::contact_summary(int k) const {

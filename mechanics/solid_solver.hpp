@@ -124,7 +124,7 @@ public:
                                  int max_cuts = 8);
 
   // Dynamics: start from the current displacement with velocity v (3 per node, zero if empty); the
-  // initial acceleration solves M a = -residual.
+  // initial acceleration solves M a = -residual (zero when that is below the Newton tolerance).
   void start_dynamics(const NewmarkOptions& options, const Eigen::VectorXd& velocity = {});
   // One Newmark step; on failure the state is left as it was (the caller may retry with dt/2).
   // Newton starts from `guess` (the end state of an earlier solve of the same step under other
@@ -149,6 +149,9 @@ public:
 
   // Gap and force of contact condition k at the current displacement.
   ContactSummary contact_summary(int k) const;
+  // A contact condition from now on, its touching gaps measured at the positions `at_mm` (3 x
+  // nodes): a sac that holds the heart as it was there, e.g. after a passive inflation without it.
+  void add_contact(const ContactCondition& contact, const Eigen::Matrix3Xd& at_mm);
   // Stored energy of the material, pressure and springs (kPa mm^3 = uJ; contact not counted).
   double strain_energy_uJ() const;
   double kinetic_energy_uJ() const;      // mg (mm/ms)^2 = uJ

@@ -219,14 +219,15 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   passive.fat_mu_kPa = cfg.get_double("mech.fat_mu_kPa");
   HeartSolid h = heart_solid(model, passive);
   const std::string pericardium = cfg.get_string("mech.pericardium");
-  if (pericardium == "contact") {
-    ContactCondition contact;
-    contact.surface = {h.epicardium, "epicardium"};
-    contact.obstacle_points_mm = h.sac_points_mm;
-    contact.obstacle_triangles = h.sac_triangles;
-    contact.penalty_kPa_per_mm = cfg.get_double("mech.contact_penalty_kPa_per_mm");
-    h.problem.contact.push_back(contact);
-  } else if (pericardium == "robin") {
+  ContactCondition sac;
+  sac.surface = {h.epicardium, "epicardium"};
+  sac.obstacle_points_mm = h.sac_points_mm;
+  sac.obstacle_triangles = h.sac_triangles;
+  sac.penalty_kPa_per_mm = cfg.get_double("mech.contact_penalty_kPa_per_mm");
+  sac.clearance_mm = cfg.get_double("mech.contact_clearance_mm");
+  sac.smoothing_mm = cfg.get_double("mech.contact_smoothing_mm");
+  if (pericardium == "contact") h.problem.contact.push_back(sac);
+  if (pericardium == "robin" || pericardium == "robin-contact") {
     // Normal springs and dashpots on the epicardium facing the sac (Pfaller et al. 2019).
     const double k = cfg.get_double("mech.robin_normal_kPa_per_mm"),
                  c = cfg.get_double("mech.robin_damping_kPa_ms_per_mm");
@@ -324,6 +325,9 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
                   saved->vector("beat.diastatic_points_mm", 3 * n_solid).reshaped(3, n_solid))
             : solid.current_points();
   record_volumes("diastatic", x_start);
+  // The sac from the beat's start on: the inflation is free of it, and from the inflated heart
+  // on it keeps the clearance (or the gap the inflation left, if smaller).
+  if (pericardium == "robin-contact") solid.add_contact(sac, x_start);
 
   mechanics::CirculationParams params;
   params.period_ms = cfg.get_double("beat.cycle_length_ms");

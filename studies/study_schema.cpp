@@ -134,13 +134,20 @@ const Schema& study_schema() {
     s.add(integer_setting("mech.reload_steps", 4, 1, 1000,
                           "load steps of the passive inflation to the diastatic pressures"));
     s.add(
-        choice_setting("mech.pericardium", "robin", {"contact", "robin", "none"},
+        choice_setting("mech.pericardium", "robin", {"contact", "robin", "robin-contact", "none"},
                        "the pericardium: penalty contact of the epicardium with the sac, normal "
-                       "springs and dashpots on the epicardium (Pfaller et al. 2019; the default: "
-                       "the coarse heart's inflation against the contact does not converge yet), "
-                       "or none"));
+                       "springs and dashpots on the epicardium (Pfaller et al. 2019; the default), "
+                       "both (the springs, and the sac stops the heart mech.contact_clearance_mm "
+                       "short of it), or none"));
     s.add(number_setting("mech.contact_penalty_kPa_per_mm", 200.0, "kPa/mm", 1e-6, 1e6,
                          "pericardium contact: penalty of the epicardium against the sac"));
+    s.add(number_setting("mech.contact_smoothing_mm", 0.05, "mm", 1e-4, 10,
+                         "pericardium contact: width over which the contact force ramps in "
+                         "(quadratically), either side of touching"));
+    s.add(number_setting("mech.contact_clearance_mm", 1.5, "mm", 0, 100,
+                         "pericardium contact: the heart is stopped this far from the sac (or at "
+                         "its reference gap where that is smaller), so that the torso's "
+                         "pericardial layer keeps a thickness"));
     s.add(number_setting("mech.robin_normal_kPa_per_mm", 1.0, "kPa/mm", 0, 1e6,
                          "pericardium robin: normal spring stiffness per epicardial area"));
     s.add(choice_setting("mech.robin_extent", "epicardium", {"epicardium", "apex-to-base"},

@@ -116,5 +116,36 @@ TEST(Contact, PressedBlockPenetratesOnlyByItsPressureOverThePenalty) {
   EXPECT_LT(rep.newton_iterations, 40);
 }
 
+// A clearance stops the block that far short of the wall; where the reference gap is smaller
+// than the clearance the block touches at its reference position, with no force there.
+TEST(Contact, ClearanceStopsTheSolidShortOfTheObstacle) {
+  SolidProblem p = block_above_wall();
+  p.contact[0].clearance_mm = 0.2;
+  SolidSolver free_fall(p);
+  ASSERT_TRUE(push(free_fall, 0.25).completed);
+  EXPECT_EQ(free_fall.contact_summary(0).total_force_mN, 0.0);
+  EXPECT_NEAR(free_fall.contact_summary(0).min_gap_mm, kGap - 0.25 - 0.2, 1e-9);
+  SolidSolver pressed(p);
+  ASSERT_TRUE(push(pressed, 0.45).completed); // 0.15 mm past the clearance
+  const ContactSummary c = pressed.contact_summary(0);
+  EXPECT_GT(c.total_force_mN, 1.0);
+  const double mean_penetration = c.total_force_mN / (16 * 200);
+  EXPECT_LT(c.min_gap_mm, 0);
+  EXPECT_GT(c.min_gap_mm, -3 * mean_penetration - 0.02);
+
+  // Added later with the reference as its touching positions, the same condition acts alike.
+  SolidProblem bare = p;
+  bare.contact.clear();
+  SolidSolver added(bare);
+  added.add_contact(p.contact[0], added.problem().mesh.points);
+  ASSERT_TRUE(push(added, 0.45).completed);
+  EXPECT_NEAR(added.contact_summary(0).total_force_mN, c.total_force_mN, 1e-9 * c.total_force_mN);
+
+  p.contact[0].clearance_mm = 2 * kGap;
+  SolidSolver at_rest(p);
+  EXPECT_EQ(at_rest.contact_summary(0).total_force_mN, 0.0);
+  EXPECT_NEAR(at_rest.contact_summary(0).min_gap_mm, p.contact[0].smoothing_mm, 1e-12);
+}
+
 } // namespace
 } // namespace beatfield
