@@ -189,17 +189,27 @@ HeartSolid heart_solid(const data::HeartModel& model, const PassiveTissue& passi
   return h;
 }
 
-std::vector<EpicardialBand> apex_to_base_bands(const HeartSolid& h, const data::HeartModel& model,
-                                               int bands) {
+double height_above_apex_mm(const data::HeartModel& model, const Eigen::Vector3d& x) {
+  return (x - model.apex_mm).dot(model.long_axis);
+}
+
+double valve_plane_height_mm(const HeartSolid& h, const data::HeartModel& model) {
   const TetMesh& m = h.problem.mesh;
-  auto height = [&](int node) { return (m.points.col(node) - model.apex_mm).dot(model.long_axis); };
-  double base = 0;
+  double sum = 0;
   int n = 0;
   for (int c = 0; c < m.num_cells(); ++c)
     if (m.labels[c] == data::kValvePlane)
-      for (int k = 0; k < 4; ++k) base += height(m.cells(k, c)), ++n;
-  if (n == 0) throw Error("heart mechanics: the solid has no valve plane to taper the springs to");
-  base /= n;
+      for (int k = 0; k < 4; ++k)
+        sum += height_above_apex_mm(model, m.points.col(m.cells(k, c))), ++n;
+  if (n == 0) throw Error("heart mechanics: the solid has no valve plane");
+  return sum / n;
+}
+
+std::vector<EpicardialBand> apex_to_base_bands(const HeartSolid& h, const data::HeartModel& model,
+                                               int bands) {
+  const TetMesh& m = h.problem.mesh;
+  auto height = [&](int node) { return height_above_apex_mm(model, m.points.col(node)); };
+  const double base = valve_plane_height_mm(h, model);
   std::vector<std::vector<Eigen::Index>> members(static_cast<size_t>(bands));
   for (Eigen::Index f = 0; f < h.epicardium.cols(); ++f) {
     const double z =

@@ -35,6 +35,11 @@ struct HeartSolid {
 };
 HeartSolid heart_solid(const data::HeartModel& model, const PassiveTissue& passive = {});
 
+// Height (mm) of a point above the model's apex along its long axis, and the mean height of the
+// solid's valve-plane vertices.
+double height_above_apex_mm(const data::HeartModel& model, const Eigen::Vector3d& x);
+double valve_plane_height_mm(const HeartSolid& h, const data::HeartModel& model);
+
 // The epicardium in `bands` bands of equal height along the long axis, from the apex to the
 // valve plane's mean height, each with the scale 1 - (band centre height) / (valve plane height):
 // pericardial springs that hold the apex and let the base descend (Strocchi et al. 2020 scaled

@@ -124,13 +124,13 @@ TEST(HeartMechanics, PericardialBandsTaperFromApexToValvePlane) {
   const std::vector<EpicardialBand> bands = apex_to_base_bands(h, model, n);
   ASSERT_GE(bands.size(), 8u);
   const TetMesh& m = h.problem.mesh;
-  auto height = [&](int v) { return (m.points.col(v) - model.apex_mm).dot(model.long_axis); };
-  double base = 0;
-  int count = 0;
-  for (int c = 0; c < m.num_cells(); ++c)
-    if (m.labels[c] == data::kValvePlane)
-      for (int k = 0; k < 4; ++k) base += height(m.cells(k, c)), ++count;
-  base /= count;
+  auto height = [&](int v) { return height_above_apex_mm(model, m.points.col(v)); };
+  // The valve plane lies between the apex and the top of the solid (the atria above it).
+  const double base = valve_plane_height_mm(h, model);
+  double top = 0;
+  for (int v = 0; v < m.num_points(); ++v) top = std::max(top, height(v));
+  EXPECT_GT(base, 0.4 * top);
+  EXPECT_LT(base, 0.9 * top);
   std::set<std::array<int, 3>> seen;
   double last_scale = 2;
   for (const EpicardialBand& b : bands) {
