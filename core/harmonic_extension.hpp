@@ -1,7 +1,9 @@
 #pragma once
+#include "core/linear_solver.hpp"
 #include "core/tet_mesh.hpp"
 
 #include <Eigen/Core>
+#include <memory>
 #include <vector>
 
 namespace beatfield {
@@ -10,6 +12,22 @@ namespace beatfield {
 // nodes) with u given at `fixed_nodes` (values: components x fixed_nodes.size()) and zero normal
 // flux elsewhere. Nodes of a connected component that touches no fixed node keep the value 0.
 // Used for Laplace coordinates (transmural, apico-basal) and to move blood pools with the wall.
+// The operator is factorized once; apply() costs one solve per component.
+class HarmonicExtension {
+public:
+  HarmonicExtension(const TetMesh& mesh, std::vector<int> fixed_nodes);
+  Eigen::MatrixXd apply(const Eigen::MatrixXd& values) const;
+  const std::vector<int>& fixed_nodes() const { return fixed_nodes_; }
+
+private:
+  int num_nodes_;
+  std::vector<int> fixed_nodes_;
+  std::vector<int> free_index_; // node -> unknown, -1 for fixed and unused nodes
+  SparseMatrix coupling_;       // K_fc: free rows, node columns (fixed ones only non-zero)
+  std::unique_ptr<LinearSolver> solver_;
+};
+
+// One-off use of HarmonicExtension.
 Eigen::MatrixXd harmonic_extension(const TetMesh& mesh, const std::vector<int>& fixed_nodes,
                                    const Eigen::MatrixXd& values);
 

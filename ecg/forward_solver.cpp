@@ -37,23 +37,37 @@ ForwardSolver::ForwardSolver(const TetMesh& mesh, const CellTensor& sigma,
 
 ForwardSolver::ForwardSolver(const TetMesh& mesh, const CellTensor& sigma,
                              const SparsityPattern& pattern, OuterSurface outer)
-    : mesh_(mesh), outer_(std::move(outer)) {
+    : mesh_(&mesh), outer_(std::move(outer)) {
   if (mesh.order() != 1) throw Error("the forward solver works on linear (P1) tets");
+  solver_ = make_linear_solver({"cholmod"});
+  solver_->compute(grounded_conductance(sigma, pattern));
+}
+
+void ForwardSolver::update(const TetMesh& mesh, const CellTensor& sigma,
+                           const SparsityPattern& pattern) {
+  if (mesh.num_points() != mesh_->num_points() || mesh.num_cells() != mesh_->num_cells())
+    throw Error("forward: an update needs the conductor's cells (" +
+                std::to_string(mesh_->num_cells()) + "), got " + std::to_string(mesh.num_cells()));
+  mesh_ = &mesh;
+  solver_->factorize(grounded_conductance(sigma, pattern));
+}
+
+SparseMatrix ForwardSolver::grounded_conductance(const CellTensor& sigma,
+                                                 const SparsityPattern& pattern) const {
   SparseMatrix K = pattern.zero_matrix();
-  assemble_stiffness(mesh, pattern, sigma, K);
+  assemble_stiffness(*mesh_, pattern, sigma, K);
   // Ground node 0: its row and column become the identity (the right-hand side there is 0).
   for (int j = 0; j < K.outerSize(); ++j)
     for (SparseMatrix::InnerIterator it(K, j); it; ++it)
       if (it.row() == 0 || j == 0) it.valueRef() = (it.row() == j) ? 1.0 : 0.0;
-  solver_ = make_linear_solver({"cholmod"});
-  solver_->compute(K);
+  return K;
 }
 
 int ForwardSolver::locate(const Eigen::Vector3d& x) const {
-  for (int c = 0; c < mesh_.num_cells(); ++c) {
+  for (int c = 0; c < mesh_->num_cells(); ++c) {
     Eigen::Matrix3d T;
-    const Eigen::Vector3d p0 = mesh_.points.col(mesh_.cells(0, c));
-    for (int k = 0; k < 3; ++k) T.col(k) = mesh_.points.col(mesh_.cells(k + 1, c)) - p0;
+    const Eigen::Vector3d p0 = mesh_->points.col(mesh_->cells(0, c));
+    for (int k = 0; k < 3; ++k) T.col(k) = mesh_->points.col(mesh_->cells(k + 1, c)) - p0;
     const Eigen::Vector3d l = T.partialPivLu().solve(x - p0);
     if (l.minCoeff() >= -1e-12 && l.sum() <= 1 + 1e-12) return c;
   }
@@ -63,7 +77,7 @@ int ForwardSolver::locate(const Eigen::Vector3d& x) const {
 Eigen::VectorXd ForwardSolver::dipoles_mV(const std::vector<Eigen::Vector3d>& x,
                                           const std::vector<Eigen::Vector3d>& p) const {
   if (x.size() != p.size()) throw Error("forward: one moment per dipole position is required");
-  Eigen::VectorXd current = Eigen::VectorXd::Zero(mesh_.num_points());
+  Eigen::VectorXd current = Eigen::VectorXd::Zero(mesh_->num_points());
   for (size_t d = 0; d < x.size(); ++d) {
     const int c = locate(x[d]);
     if (c < 0)
@@ -72,15 +86,15 @@ Eigen::VectorXd ForwardSolver::dipoles_mV(const std::vector<Eigen::Vector3d>& x,
                   ") mm lies outside the conductor");
     // Weak form of -div(p delta): sum_i N_i-gradient . p; P1 gradients are constant in the cell.
     Eigen::Matrix3d T;
-    const Eigen::Vector3d p0 = mesh_.points.col(mesh_.cells(0, c));
-    for (int k = 0; k < 3; ++k) T.col(k) = mesh_.points.col(mesh_.cells(k + 1, c)) - p0;
+    const Eigen::Vector3d p0 = mesh_->points.col(mesh_->cells(0, c));
+    for (int k = 0; k < 3; ++k) T.col(k) = mesh_->points.col(mesh_->cells(k + 1, c)) - p0;
     const Eigen::Matrix3d Tinv_t =
         T.inverse().transpose(); // rows of T^-1 are gradients of N1..N3 (1/mm)
     Eigen::Vector3d g[4];
     for (int k = 0; k < 3; ++k) g[k + 1] = Tinv_t.col(k);
     g[0] = -(g[1] + g[2] + g[3]);
     for (int k = 0; k < 4; ++k)
-      current(mesh_.cells(k, c)) += 1e3 * p[d].dot(g[k]); // A: p (A m) . grad N (1/m)
+      current(mesh_->cells(k, c)) += 1e3 * p[d].dot(g[k]); // A: p (A m) . grad N (1/m)
   }
   return currents_mV(current);
 }

@@ -34,6 +34,11 @@ public:
   // The same with the outer surface known (a moved heart in a fixed torso keeps it).
   ForwardSolver(const TetMesh& conductor, const CellTensor& sigma_S_per_m,
                 const SparsityPattern& pattern, OuterSurface outer);
+  // A conductor with the same cells (the constructor's `pattern`) at new node positions or with
+  // new conductivities: assembled and factorized anew, the symbolic analysis and the outer
+  // surface's weights kept (the torso does not move). `conductor` must outlive this object.
+  void update(const TetMesh& conductor, const CellTensor& sigma_S_per_m,
+              const SparsityPattern& pattern);
 
   // Potential (mV) at every node for current dipoles at x (mm) with moments p (A m).
   Eigen::VectorXd dipoles_mV(const std::vector<Eigen::Vector3d>& x_mm,
@@ -49,7 +54,9 @@ public:
   Eigen::VectorXd lead_field(const Eigen::VectorXd& node_weights) const;
 
 private:
-  const TetMesh& mesh_;
+  SparseMatrix grounded_conductance(const CellTensor& sigma, const SparsityPattern& pattern) const;
+
+  const TetMesh* mesh_;
   std::unique_ptr<LinearSolver> solver_;
   OuterSurface outer_;
 };

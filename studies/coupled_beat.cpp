@@ -14,6 +14,7 @@
 #include "studies/hemodynamics_report.hpp"
 #include "studies/model_cache.hpp"
 #include "studies/moving_torso_forward.hpp"
+#include "studies/reload_cache.hpp"
 #include "studies/whole_heart_ep.hpp"
 
 #include <Eigen/Geometry>
@@ -106,7 +107,7 @@ private:
 
 // The torso's part of the dynamic beat: the conductor's myocardium, valve plane and fat follow
 // the solid (P2 interpolation), the rest of the heart its harmonic extension, the layer is
-// remeshed, and leads and BSPM are recorded per frame.
+// carried along or remeshed, and leads and BSPM are recorded per frame.
 class DynamicTorso {
 public:
   DynamicTorso(const data::HeartModel& model, const Config& cfg, const WholeHeartEp& heart,
@@ -131,13 +132,14 @@ public:
           heart.atrial_calibration().sigma_across_S_per_m}});
     leads_.fs_hz = 1000.0 / cfg.get_double("beat.output_every_ms");
     leads_.leads.assign(ecg::kTwelveLeads.begin(), ecg::kTwelveLeads.end());
-    leads_.source = "beatfield beat (dynamic: contracting heart, layer remeshed per frame)";
+    leads_.source = "beatfield beat (dynamic: contracting heart, conductor moved per frame)";
   }
   // One frame at the solid's displacement u (3 x solid nodes) and Vm on the EP nodes.
   void record(double t_ms, const Eigen::Matrix3Xd& u, const Eigen::VectorXd& vm) {
     forward_.move(motion_.motion(u));
     const MovingTorsoForward::Cost& c = forward_.last_cost();
-    remesh_s_ += c.remesh_s, setup_s_ += c.move_s + c.setup_s;
+    move_s_ += c.move_s, remesh_s_ += c.remesh_s, setup_s_ += c.setup_s;
+    kept_frames_ += c.layer_kept;
     untangled_nodes_ = std::max(untangled_nodes_, c.untangle.nodes_changed);
     untangle_change_mm_ = std::max(untangle_change_mm_, c.untangle.max_change_mm);
     flat_cells_ = std::max(flat_cells_, c.untangle.flat_cells_left);
@@ -161,15 +163,18 @@ public:
     write_ecg_outputs(run, leads_, "dynamic (contracting heart)",
                       "beatfield beat: 12-lead ECG (" + model_.name + ", contracting heart)");
     write_bspm_figures(cfg, forward_.body_surface(), frames_, 1000.0 / leads_.fs_hz, model_, run);
+    run.add_stage_time("conductor_move", move_s_);
     run.add_stage_time("layer_remesh", remesh_s_);
     run.add_stage_time("forward_setup", setup_s_);
     run.add_stage_time("forward_solve", solve_s_);
-    run.set_metrics({{"remesh_s_per_frame", remesh_s_ / leads_.mV.rows()},
+    run.set_metrics({{"move_s_per_frame", move_s_ / leads_.mV.rows()},
+                     {"remesh_s_per_frame", remesh_s_ / leads_.mV.rows()},
                      {"forward_setup_s_per_frame", setup_s_ / leads_.mV.rows()},
                      {"forward_solve_s_per_frame", solve_s_ / leads_.mV.rows()},
                      {"untangled_nodes_max", untangled_nodes_},
                      {"untangle_max_change_mm", untangle_change_mm_},
                      {"untangle_flat_cells_max", flat_cells_},
+                     {"layer_kept_frames", kept_frames_},
                      {"unfolded_frames", unfolded_frames_},
                      {"unfold_nodes_max", unfold_nodes_},
                      {"unfold_max_change_mm", unfold_change_mm_},
@@ -186,10 +191,11 @@ private:
   ecg::EcgRecord leads_;
   Eigen::MatrixXd frames_;
   std::filesystem::path partial_leads_;
-  double remesh_s_ = 0, setup_s_ = 0, solve_s_ = 0;
+  double move_s_ = 0, remesh_s_ = 0, setup_s_ = 0, solve_s_ = 0;
   int untangled_nodes_ = 0;       // most nodes repaired in one frame
   double untangle_change_mm_ = 0; // largest displacement replaced
   int flat_cells_ = 0;            // most cells left flat (below 2% of their volume) in a frame
+  int kept_frames_ = 0;           // frames on the last layer carried along, not remeshed
   int unfolded_frames_ = 0;       // frames whose heart surface folded across the layer
   int unfold_nodes_ = 0;          // most nodes smoothed in one frame
   double unfold_change_mm_ = 0;   // largest displacement change by the unfolding
@@ -267,6 +273,7 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   newton.max_krylov_iterations = cfg.get_int("mech.gmres_max_iterations");
   newton.krylov_tolerance = cfg.get_double("mech.gmres_tolerance");
   newton.absolute_tolerance = cfg.get_double("mech.newton_tolerance_mN");
+  newton.reuse_contraction = cfg.get_double("mech.newton_reuse_contraction");
   newton.relative_tolerance = 1e-6;
   SolidSolver solid(h.problem, newton);
   say("heart solid: " + std::to_string(h.problem.mesh.num_cells()) + " P2 tets, " +
@@ -292,10 +299,18 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   newmark.beta = 0.25 * (newmark.gamma + 0.5) * (newmark.gamma + 0.5);
   newmark.rayleigh_at_reference = cfg.get_string("mech.rayleigh_stiffness") == "reference";
   // A restart takes the state after the inflation and the steps so far from its checkpoint.
+  // Without one, the state after the same inflation may be cached.
   const std::string restart_from = cfg.get_string("beat.restart_from");
+  const ReloadCache reload_cache(cfg);
+  const bool use_reload_cache = restart_from.empty() && cfg.get_bool("beat.reload_cache");
   std::unique_ptr<io::StateArrays> saved;
-  if (!restart_from.empty()) {
+  if (!restart_from.empty())
     saved = std::make_unique<io::StateArrays>(io::StateArrays::read(restart_from));
+  else if (use_reload_cache)
+    saved = reload_cache.load();
+  const bool reloaded_from_cache = restart_from.empty() && saved;
+  run.set_metric("reload_from_cache", reloaded_from_cache ? 1.0 : 0.0);
+  if (saved) {
     solid.start_dynamics(newmark);
   } else { // the passive inflation to the diastatic pressures
     say("inflating to the diastatic pressures in " +
@@ -376,21 +391,29 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     return s;
   };
   BeatRecord record;
-  if (saved) {
-    beat.load_state(*saved);
-    record.load(*saved);
-    say("restarted from " + restart_from + " at " + std::to_string(beat.time_ms()) + " ms");
-  } else {
-    record.samples = {sample()};
-  }
-  const double checkpoint_every = cfg.get_double("beat.checkpoint_every_ms");
-  auto write_checkpoint = [&] {
+  auto beat_state = [&] {
     io::StateArrays state;
     beat.save_state(state);
     record.save(state);
     state.put("beat.diastatic_points_mm", Eigen::VectorXd(x_start.reshaped()));
-    state.write(run.file("checkpoint.h5"));
+    return state;
   };
+  if (saved) {
+    beat.load_state(*saved);
+    record.load(*saved);
+    say(reloaded_from_cache
+            ? "inflated state from " + reload_cache.file().string()
+            : "restarted from " + restart_from + " at " + std::to_string(beat.time_ms()) + " ms");
+  } else {
+    record.samples = {sample()};
+    if (use_reload_cache) try {
+        reload_cache.store(beat_state());
+      } catch (const Error& e) {
+        say(std::string("the inflated state was not cached: ") + e.what());
+      }
+  }
+  const double checkpoint_every = cfg.get_double("beat.checkpoint_every_ms");
+  auto write_checkpoint = [&] { beat_state().write(run.file("checkpoint.h5")); };
 
   const HeartMotion motion(h.problem.mesh, model.apex_mm, model.long_axis);
   io::XdmfWriter heart_series(run.file("heart.xdmf"), h.problem.mesh, true);

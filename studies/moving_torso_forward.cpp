@@ -21,6 +21,7 @@ MovingTorsoForward::MovingTorsoForward(const data::HeartModel& model, const Conf
                                        const std::optional<BidomainConductivity>& atria)
     : model_(model), config_(config), ventricles_(ventricles), atria_(atria),
       remesher_(model.conductor, data::kPericardialLayer, layer_options(config)),
+      keep_layer_(config.get_string("forward.layer_update") == "keep"),
       conductor_(std::make_unique<TetMesh>(model.conductor)) {
   const TetMesh& m = model.conductor;
   for (int i : model.ep_to_conductor) {
@@ -61,7 +62,9 @@ void MovingTorsoForward::move(const Eigen::Matrix3Xd& u, const FieldMap* fibre_f
     Eigen::MatrixXd fixed(3, static_cast<Eigen::Index>(fixed_nodes.size()));
     for (size_t k = 0; k < fixed_nodes.size(); ++k)
       fixed.col(static_cast<Eigen::Index>(k)) = u.col(passive_node_[fixed_nodes[k]]);
-    const Eigen::MatrixXd up = harmonic_extension(passive_, fixed_nodes, fixed);
+    if (!extension_ || extension_->fixed_nodes() != fixed_nodes)
+      extension_ = std::make_unique<HarmonicExtension>(passive_, fixed_nodes);
+    const Eigen::MatrixXd up = extension_->apply(fixed);
     for (int i = 0; i < passive_.num_points(); ++i)
       if (!known[passive_node_[i]]) d.col(passive_node_[i]) = up.col(i);
   }
@@ -71,8 +74,18 @@ void MovingTorsoForward::move(const Eigen::Matrix3Xd& u, const FieldMap* fibre_f
   // The new conductor and its solver are built before the current ones are replaced: on failure
   // the last stays valid.
   start = std::chrono::steady_clock::now();
-  auto next = std::make_unique<TetMesh>(
-      torso::remesh_unfolded(m, remesher_, heart_node_, d, cost_.layer, cost_.unfold));
+  std::unique_ptr<TetMesh> next;
+  if (keep_layer_ && remeshed_) {
+    const Eigen::Matrix3Xd x = m.points + d;
+    if (remesher_.crossing_nodes(x).empty())
+      if (auto carried = remesher_.moved(*conductor_, x, layer_options(config_).min_dihedral_deg,
+                                         &cost_.layer))
+        next = std::make_unique<TetMesh>(std::move(*carried));
+  }
+  cost_.layer_kept = next != nullptr;
+  if (!next)
+    next = std::make_unique<TetMesh>(
+        torso::remesh_unfolded(m, remesher_, heart_node_, d, cost_.layer, cost_.unfold));
   cost_.remesh_s = seconds_since(start); // with the crossing checks and any repair
   if (fibre_frame)
     for (const char* name : {"fibre", "sheet"}) {
@@ -85,10 +98,13 @@ void MovingTorsoForward::move(const Eigen::Matrix3Xd& u, const FieldMap* fibre_f
         g.col(static_cast<Eigen::Index>(i)) = f.col(remesher_.kept_nodes()[i]);
     }
   start = std::chrono::steady_clock::now();
-  auto forward = std::make_unique<TorsoForward>(model_, *next, ep_to_conductor_, config_,
-                                                ventricles_, atria_, &body_);
-  forward_ = std::move(forward);
+  if (cost_.layer_kept)
+    forward_->update(*next);
+  else
+    forward_ = std::make_unique<TorsoForward>(model_, *next, ep_to_conductor_, config_, ventricles_,
+                                              atria_, &body_);
   conductor_ = std::move(next);
+  remeshed_ = true;
   cost_.setup_s = seconds_since(start);
 }
 

@@ -1,4 +1,5 @@
 #pragma once
+#include "core/harmonic_extension.hpp"
 #include "core/untangle.hpp"
 #include "studies/conductor_motion.hpp"
 #include "studies/torso_forward.hpp"
@@ -13,7 +14,10 @@ namespace beatfield {
 // those of the passive tissue the solid solves) take a given displacement, the rest of the heart
 // (blood pools, vessel stubs, and any valves and fat not given) follows by harmonic extension, the
 // pericardial layer is remeshed between the moved epicardium and the fixed cavity wall
-// (torso::LayerRemesher), and the conductor is assembled and factorized anew.
+// (torso::LayerRemesher), and the conductor is assembled and factorized anew. With
+// `forward.layer_update = keep` the last remeshed layer is carried along while its tets stay
+// valid (above `forward.layer_min_dihedral_deg`, none inverted, no crossing): no TetGen, and
+// the sparsity and symbolic factorization are kept.
 class MovingTorsoForward {
 public:
   MovingTorsoForward(const data::HeartModel& model, const Config& config,
@@ -22,6 +26,7 @@ public:
 
   struct Cost {
     double move_s = 0, remesh_s = 0, setup_s = 0; // extension; TetGen + checks; FE + CHOLMOD
+    bool layer_kept = false;                      // the last layer carried along, not remeshed
     UntangleReport untangle;                      // flipped slivers repaired in the moved heart
     torso::UnfoldReport unfold;                   // folds of its surface across the layer
     torso::LayerRemeshReport layer;
@@ -40,6 +45,10 @@ public:
   }
 
   const TetMesh& conductor() const { return *conductor_; }
+  // EP node -> node of conductor().
+  const std::vector<int>& ep_to_conductor() const {
+    return remeshed_ ? ep_to_conductor_ : model_.ep_to_conductor;
+  }
   const Cost& last_cost() const { return cost_; }
   const SurfaceMesh& body_surface() const { return forward_->body_surface(); }
 
@@ -49,11 +58,14 @@ private:
   BidomainConductivity ventricles_;
   std::optional<BidomainConductivity> atria_;
   torso::LayerRemesher remesher_;
+  bool keep_layer_;                   // forward.layer_update = keep
+  bool remeshed_ = false;             // conductor_ is a remesh (in the remesher's numbering)
   std::vector<int> ep_to_conductor_;  // into remeshed conductors
   std::vector<char> myocardium_node_; // conductor nodes of myocardium cells
   std::vector<char> heart_node_;      // of heart cells: the nodes that move
   TetMesh passive_;                   // the rest of the heart, with its conductor nodes
   std::vector<int> passive_node_;     // passive_ node -> conductor node
+  std::unique_ptr<HarmonicExtension> extension_; // over passive_, factorized once
   std::unique_ptr<TetMesh> conductor_;
   std::unique_ptr<TorsoForward> forward_;
   BodySurface body_; // in the remeshed conductors' numbering: the torso does not move

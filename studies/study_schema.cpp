@@ -78,6 +78,10 @@ const Schema& study_schema() {
     s.add({"ep.cache_dir", std::string("runs/cache"), "",
            "folder of cached calibrations (conductivities per model, dx, dt)"});
     s.add(number_setting("beat.duration_ms", 600.0, "ms", 1, 1e5, "simulated time of the beat"));
+    s.add(flag_setting("beat.reload_cache", true,
+                       "reuse the state after the passive inflation from ep.cache_dir/reload when "
+                       "the model, EP, mechanics and beat settings are the same (the inflation "
+                       "takes minutes)"));
     s.add(number_setting("beat.output_every_ms", 1.0, "ms", 0.01, 1000,
                          "interval of ECG samples and BSPM frames"));
     s.add(number_setting("beat.vm_every_ms", 5.0, "ms", 0.01, 1e5, "interval of Vm snapshots"));
@@ -101,6 +105,11 @@ const Schema& study_schema() {
                          {"umfpack", "umfpack-gmres", "block", "symmetric"},
                          "linear solver of the heart's Newton iterations (umfpack-gmres: GMRES "
                          "preconditioned by an earlier LU, refactorized when it slows down)"));
+    s.add(number_setting("mech.newton_reuse_contraction", 0.6, "", 0.01, 0.99,
+                         "modified Newton: a step on the last factorization is kept while it "
+                         "shrinks the residual to this fraction or less; otherwise the tangent "
+                         "is factorized anew (the cost of tens of stale iterations on the coarse "
+                         "heart)"));
     s.add(number_setting("mech.newton_tolerance_mN", 1e-2, "mN", 1e-12, 1e3,
                          "Newton of the heart stops when the residual norm is below this (or 1e-6 "
                          "of its first value); through the step's tangent (mass / (beta dt^2) and "
@@ -201,8 +210,15 @@ const Schema& study_schema() {
                          "displacement (exact, but it carries the coarse solid's crumpling of "
                          "the fat into the conductor's surface)"));
     s.add(number_setting("forward.layer_min_dihedral_deg", 1.0, "deg", 0, 30,
-                         "moving heart: a remeshed pericardial layer with a smaller dihedral "
-                         "angle is rejected (the surfaces are kept, so their triangles bound it)"));
+                         "moving heart: a remeshed or carried pericardial layer with a smaller "
+                         "dihedral angle is rejected (the surfaces are kept, so their triangles "
+                         "bound it); a carried one is then remeshed"));
+    s.add(
+        choice_setting("forward.layer_update", "keep", {"keep", "remesh"},
+                       "moving heart: carry the last remeshed pericardial layer along while "
+                       "its tets stay valid (none inverted, above forward.layer_min_dihedral_deg; "
+                       "no TetGen, the conductor's sparsity and symbolic factorization kept), or "
+                       "remesh it every frame"));
     s.add(number_setting("forward.monodomain_along_S_per_m", 0.1334, "S/m", 1e-6, 100,
                          "forward --model: myocardial monodomain conductivity along fibres (the "
                          "Niederer et al. 2011 harmonic mean); sigma_i and sigma_e follow from the "

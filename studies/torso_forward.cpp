@@ -85,37 +85,54 @@ TorsoForward::TorsoForward(const data::HeartModel& model, const TetMesh& m,
                            const BidomainConductivity& ventricles,
                            const std::optional<BidomainConductivity>& atria,
                            const BodySurface* body)
-    : conductor_(m), ep_to_conductor_(std::move(ep_to_conductor)) {
+    : conductor_(&m), passive_(label_conductivities(config, 0)), ventricles_(ventricles),
+      atria_(atria), pattern_(std::make_unique<SparsityPattern>(m.cells, m.num_points())),
+      ep_to_conductor_(std::move(ep_to_conductor)) {
   const auto start = std::chrono::steady_clock::now();
-  const std::map<int, double> passive = label_conductivities(config, 0);
-  std::vector<Eigen::Matrix3d> bulk(m.num_cells()), intra(m.num_cells());
+  const CellConductivities sigma = conductivities(m);
+  body_ = body ? *body : beatfield::body_surface(model, m, extract_labelled_faces(m));
+  solver_ = std::make_unique<ecg::ForwardSolver>(
+      m, [&sigma](int c) { return sigma.bulk[c]; }, *pattern_, body_.outer);
+  source_ = std::make_unique<ecg::VmSource>(
+      m, [&sigma](int c) { return sigma.intra[c]; }, *pattern_);
+  setup_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void TorsoForward::update(const TetMesh& m) {
+  const auto start = std::chrono::steady_clock::now();
+  const CellConductivities sigma = conductivities(m);
+  solver_->update(
+      m, [&sigma](int c) { return sigma.bulk[c]; }, *pattern_);
+  source_ = std::make_unique<ecg::VmSource>(
+      m, [&sigma](int c) { return sigma.intra[c]; }, *pattern_);
+  conductor_ = &m;
+  setup_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+TorsoForward::CellConductivities TorsoForward::conductivities(const TetMesh& m) const {
+  CellConductivities s{std::vector<Eigen::Matrix3d>(m.num_cells()),
+                       std::vector<Eigen::Matrix3d>(m.num_cells())};
   for (int c = 0; c < m.num_cells(); ++c) {
     const int label = m.labels[c];
     if (data::is_myocardium(label)) {
       const bool atrial = label == data::kLaMyocardium || label == data::kRaMyocardium;
-      const BidomainConductivity& sigma = atrial && atria ? *atria : ventricles;
+      const BidomainConductivity& sigma = atrial && atria_ ? *atria_ : ventricles_;
       const Eigen::Matrix3d q = cell_frame(m, c);
-      intra[c] = tensor(q, sigma.intra_along, sigma.intra_across);
-      bulk[c] = intra[c] + tensor(q, sigma.extra_along, sigma.extra_across);
+      s.intra[c] = tensor(q, sigma.intra_along, sigma.intra_across);
+      s.bulk[c] = s.intra[c] + tensor(q, sigma.extra_along, sigma.extra_across);
     } else {
-      auto it = passive.find(label);
-      if (it == passive.end())
+      auto it = passive_.find(label);
+      if (it == passive_.end())
         throw Error("forward: no conductivity for conductor label " + std::to_string(label));
-      intra[c].setZero();
-      bulk[c] = it->second * Eigen::Matrix3d::Identity();
+      s.intra[c].setZero();
+      s.bulk[c] = it->second * Eigen::Matrix3d::Identity();
     }
   }
-  const SparsityPattern pattern(m.cells, m.num_points());
-  body_ = body ? *body : beatfield::body_surface(model, m, extract_labelled_faces(m));
-  solver_ = std::make_unique<ecg::ForwardSolver>(
-      m, [&bulk](int c) { return bulk[c]; }, pattern, body_.outer);
-  source_ = std::make_unique<ecg::VmSource>(
-      m, [&intra](int c) { return intra[c]; }, pattern);
-  setup_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return s;
 }
 
 TorsoForward::Frame TorsoForward::solve(const Eigen::VectorXd& vm_ep) const {
-  Eigen::VectorXd vm = Eigen::VectorXd::Zero(conductor_.num_points());
+  Eigen::VectorXd vm = Eigen::VectorXd::Zero(conductor_->num_points());
   for (size_t i = 0; i < ep_to_conductor_.size(); ++i)
     vm[ep_to_conductor_[i]] = vm_ep[static_cast<Eigen::Index>(i)];
   const Eigen::VectorXd phi = solver_->currents_mV(source_->currents_A(vm));

@@ -5,6 +5,7 @@
 #include "ecg/forward_solver.hpp"
 
 #include <Eigen/Core>
+#include <map>
 #include <memory>
 #include <optional>
 
@@ -56,6 +57,9 @@ public:
     Eigen::Matrix<double, 9, 1> electrodes_mV; // RA, LA, LL, V1-V6
     Eigen::VectorXd bspm_mV;                   // body-surface nodes, referenced to the WCT
   };
+  // The conductor's cells moved (the layer carried along, not remeshed): the same sparsity, so
+  // only assembly and the numeric factorization are redone. `conductor` must outlive this object.
+  void update(const TetMesh& conductor);
   // Vm (mV) on the EP mesh's nodes.
   Frame solve(const Eigen::VectorXd& vm_ep_mV) const;
   const SurfaceMesh& body_surface() const { return body_.surface; }
@@ -63,7 +67,16 @@ public:
   double setup_seconds() const { return setup_s_; }
 
 private:
-  const TetMesh& conductor_;
+  struct CellConductivities {
+    std::vector<Eigen::Matrix3d> bulk, intra; // sigma_i + sigma_e, sigma_i (S/m) per cell
+  };
+  CellConductivities conductivities(const TetMesh& conductor) const;
+
+  const TetMesh* conductor_;
+  std::map<int, double> passive_; // S/m per label outside the myocardium
+  BidomainConductivity ventricles_;
+  std::optional<BidomainConductivity> atria_;
+  std::unique_ptr<SparsityPattern> pattern_;
   std::vector<int> ep_to_conductor_;
   std::unique_ptr<ecg::ForwardSolver> solver_;
   std::unique_ptr<ecg::VmSource> source_;

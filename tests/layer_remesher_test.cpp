@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <gtest/gtest.h>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -119,4 +120,49 @@ TEST(LayerRemesher, BodyCrossingTheWallIsAClearError) {
     EXPECT_GT(lo_x, 30.0) << what;
     EXPECT_LT(hi_x, 56.0) << what;
   }
+}
+
+TEST(LayerRemesher, CarriedLayerFollowsASmallMotionExactlyAndGivesWayToARemeshForALargeOne) {
+  const TetMesh ref = sphere_in_sphere();
+  torso::LayerRemeshOptions options;
+  options.tetgen.radius_edge_ratio = 1.2; // interior nodes in the 20 mm layer
+  torso::LayerRemesher remesher(ref, 20, options);
+  torso::LayerRemeshReport report;
+  const TetMesh first = remesher.remesh(ref.points, &report);
+  ASSERT_GT(report.steiner_points, 10);
+  Eigen::Matrix3d A;
+  A << 1.02, 0.01, 0, 0, 0.99, 0.005, 0.01, 0, 0.98;
+  const Eigen::Vector3d b(1, -0.5, 0.3);
+  const std::optional<TetMesh> carried = remesher.moved(first, moved(ref, A, b), 1.0, &report);
+  ASSERT_TRUE(carried.has_value()) << "min dihedral " << report.min_dihedral_deg;
+  // The same cells; the layer's volume is exact (wall polyhedron minus the mapped body).
+  EXPECT_EQ(carried->cells, first.cells);
+  const double wall = enclosed_volume(torso::icosphere(50, 3));
+  const double body = A.determinant() * enclosed_volume(torso::icosphere(30, 2));
+  EXPECT_NEAR(volume_per_label(*carried).at(20), wall - body, 1e-9 * wall);
+  EXPECT_NEAR(report.enclosed_mm3, wall - body, 1e-9 * wall);
+  EXPECT_TRUE(mesh_quality(*carried).inverted_cells.empty());
+  // Kept nodes where they were put; the interior nodes moved, and by less than the body.
+  const int kept = static_cast<int>(remesher.kept_nodes().size());
+  const Eigen::Matrix3Xd x = moved(ref, A, b);
+  for (int i = 0; i < kept; ++i) ASSERT_EQ(carried->points.col(i), x.col(remesher.kept_nodes()[i]));
+  double body_motion = 0, interior_motion = 0;
+  for (int i = 0; i < kept; ++i)
+    body_motion = std::max(
+        body_motion,
+        (x.col(remesher.kept_nodes()[i]) - ref.points.col(remesher.kept_nodes()[i])).norm());
+  for (int i = kept; i < first.num_points(); ++i)
+    interior_motion =
+        std::max(interior_motion, (carried->points.col(i) - first.points.col(i)).norm());
+  EXPECT_GT(interior_motion, 0.05);
+  EXPECT_LT(interior_motion, body_motion);
+
+  // The body turned by 60 deg about z: the carried tets between it and the wall shear over and
+  // invert, so a remesh is due, and the remesh of the same positions is valid.
+  const Eigen::Matrix3d turn =
+      Eigen::AngleAxisd(std::numbers::pi / 3, Eigen::Vector3d::UnitZ()).matrix();
+  const Eigen::Matrix3Xd far = moved(ref, turn, Eigen::Vector3d::Zero());
+  EXPECT_FALSE(remesher.moved(first, far, 1.0, &report).has_value());
+  EXPECT_LT(report.min_dihedral_deg, 1.0);
+  EXPECT_NO_THROW(remesher.remesh(far));
 }

@@ -1,7 +1,8 @@
 // The forward problem on the built-in model with the heart moved and the pericardial layer
 // remeshed. Unmoved, the remeshed conductor is the same geometry meshed anew: its leads must agree
 // with the model's own conductor within the discretisation error of the layer. Moved rigidly by
-// 2 mm, the leads change, and they change back when the heart returns.
+// 2 mm, the leads change, and they change back when the heart returns; the layer carried along
+// (not remeshed) gives the leads of a remesh.
 #include "studies/moving_torso_forward.hpp"
 #include "studies/study_schema.hpp"
 #include "test_helpers.hpp"
@@ -39,8 +40,22 @@ TEST(MovingTorsoForward, RemeshedUnmovedConductorGivesTheModelsLeads) {
   Eigen::Matrix3Xd shift = Eigen::Matrix3Xd::Zero(3, model.conductor.num_points());
   shift.row(0).setConstant(2.0); // mm, left
   moving.move(shift);
+  EXPECT_GT((moving.solve(vm).electrodes_mV - reference).cwiseAbs().maxCoeff(), 0.01 * scale);
+  // 0.3 mm further (a frame's motion in ejection): the layer is carried along, not remeshed.
+  shift.row(0).setConstant(2.3);
+  moving.move(shift);
+  std::printf("carried layer: min dihedral %.2f deg\n", moving.last_cost().layer.min_dihedral_deg);
+  ASSERT_TRUE(moving.last_cost().layer_kept);
   const auto shifted = moving.solve(vm).electrodes_mV;
-  EXPECT_GT((shifted - reference).cwiseAbs().maxCoeff(), 0.01 * scale);
+  // The carried layer and a new mesh of the same geometry agree within the layer's
+  // discretisation error (as above), and the factorization updated in place equals a new one.
+  const Config remeshing = Config::resolve(study_schema(), "", {"forward.layer_update=remesh"});
+  MovingTorsoForward fresh(model, remeshing, sigma);
+  fresh.move(shift);
+  EXPECT_FALSE(fresh.last_cost().layer_kept);
+  EXPECT_LT((fresh.solve(vm).electrodes_mV - shifted).cwiseAbs().maxCoeff(), 0.01 * scale);
+  const TorsoForward rebuilt(model, moving.conductor(), moving.ep_to_conductor(), cfg, sigma);
+  EXPECT_LT((rebuilt.solve(vm).electrodes_mV - shifted).cwiseAbs().maxCoeff(), 1e-9 * scale);
   moving.move(Eigen::Matrix3Xd::Zero(3, model.conductor.num_points()));
   EXPECT_LT((moving.solve(vm).electrodes_mV - reference).cwiseAbs().maxCoeff(), 0.01 * scale);
 }

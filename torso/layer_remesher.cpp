@@ -239,4 +239,58 @@ TetMesh LayerRemesher::remesh(const Eigen::Matrix3Xd& points, LayerRemeshReport*
   return m;
 }
 
+std::optional<TetMesh> LayerRemesher::moved(const TetMesh& remeshed, const Eigen::Matrix3Xd& points,
+                                            double min_dihedral_deg,
+                                            LayerRemeshReport* report) const {
+  const auto start = std::chrono::steady_clock::now();
+  const int kept = static_cast<int>(kept_nodes_.size());
+  const int kept_cells = static_cast<int>(kept_cells_.size());
+  if (remeshed.num_points() < kept || remeshed.num_cells() <= kept_cells)
+    throw Error("layer move: the mesh (" + std::to_string(remeshed.num_points()) +
+                " nodes) is not a remeshed layer of this conductor");
+  const SurfaceMesh surface = boundary_at(points);
+  TetMesh m = remeshed;
+  for (int i = 0; i < kept; ++i) m.points.col(i) = points.col(kept_nodes_[i]);
+  // Interior nodes: each at the mean displacement of its edge neighbours (Gauss-Seidel; the layer
+  // is a few cells thick, so a few sweeps settle it).
+  const int interior = m.num_points() - kept;
+  std::vector<std::vector<int>> neighbours(interior);
+  for (int c = kept_cells; c < m.num_cells(); ++c)
+    for (int a = 0; a < 4; ++a)
+      for (int b = 0; b < 4; ++b)
+        if (a != b && m.cells(a, c) >= kept)
+          neighbours[m.cells(a, c) - kept].push_back(m.cells(b, c));
+  Eigen::Matrix3Xd d = m.points - remeshed.points;
+  d.rightCols(interior).setZero();
+  for (int sweep = 0; sweep < 100; ++sweep) {
+    double change = 0;
+    for (int s = 0; s < interior; ++s) {
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (int j : neighbours[s]) mean += d.col(j);
+      mean /= static_cast<double>(neighbours[s].size());
+      change = std::max(change, (mean - d.col(kept + s)).norm());
+      d.col(kept + s) = mean;
+    }
+    if (change < 1e-6) break; // mm
+  }
+  m.points.rightCols(interior) += d.rightCols(interior);
+
+  LayerRemeshReport r;
+  r.cells = m.num_cells() - kept_cells;
+  r.steiner_points = interior;
+  r.min_dihedral_deg = 180;
+  bool valid = true;
+  for (int c = kept_cells; c < m.num_cells(); ++c) {
+    const double v = cell_volume(m, c);
+    valid &= v > 0;
+    r.volume_mm3 += v;
+    r.min_dihedral_deg = std::min(r.min_dihedral_deg, cell_quality(m, c).min_dihedral_deg);
+  }
+  r.enclosed_mm3 = enclosed_volume(surface);
+  r.seconds = seconds_since(start);
+  if (report) *report = r;
+  if (!valid || r.min_dihedral_deg < min_dihedral_deg) return std::nullopt;
+  return m;
+}
+
 } // namespace beatfield::torso

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <vector>
 
 namespace beatfield::torso {
@@ -57,6 +58,13 @@ public:
   // fold of a moving body's surface across the layer, or a body through the wall); sorted,
   // empty when the layer can be meshed.
   std::vector<int> crossing_nodes(const Eigen::Matrix3Xd& points_mm) const;
+  // A mesh made by remesh() carried to new positions without TetGen: the kept nodes at
+  // `points_mm`, the layer's interior nodes by the discrete harmonic extension (over the layer's
+  // edges) of the boundary's motion since `remeshed`, the layer's cells unchanged. Empty when a
+  // layer tet inverts or its minimum dihedral angle falls below `min_dihedral_deg` (a remesh is
+  // due); the report holds what was found either way. The caller checks for crossings first.
+  std::optional<TetMesh> moved(const TetMesh& remeshed, const Eigen::Matrix3Xd& points_mm,
+                               double min_dihedral_deg, LayerRemeshReport* report = nullptr) const;
 
 private:
   SurfaceMesh boundary_at(const Eigen::Matrix3Xd& points_mm) const;

@@ -1,0 +1,28 @@
+#pragma once
+#include "core/config.hpp"
+#include "core/io/state_file.hpp"
+
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+namespace beatfield {
+
+// The coupled beat's state at t = 0, after the passive inflation to the diastatic pressures
+// (minutes on the coarse preset), cached in ep.cache_dir/reload under a hash of every setting that
+// can change it: the model, EP, mechanics and beat sections, less the beat's length, output
+// intervals and cache folders.
+class ReloadCache {
+public:
+  explicit ReloadCache(const Config& cfg);
+  // The cached state; nullptr when there is none for these settings or it cannot be read.
+  std::unique_ptr<io::StateArrays> load() const;
+  void store(const io::StateArrays& state) const;
+  const std::filesystem::path& file() const { return state_file_; }
+
+private:
+  nlohmann::json key_;
+  std::filesystem::path state_file_, key_file_;
+};
+
+} // namespace beatfield
