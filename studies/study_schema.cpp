@@ -46,7 +46,7 @@ const Schema& study_schema() {
                          "ionic model of the atria (ventricular: the ventricles' epi cell)"));
     s.add(number_setting("ep.apex_apd_shortening", 0.17, "", 0, 0.9,
                          "APD90 shortening at the apex against the base, by a gKs factor linear "
-                         "in the apico-basal coordinate (0: none)"));
+                         "in the height above the apex (0: none)"));
     s.add(integer_setting("ep.prepace_max_beats", 500, 0, 100000,
                           "single-cell pacing to the limit cycle at beat.cycle_length_ms before "
                           "the tissue starts (0: the models' published initial states)"));

@@ -8,6 +8,7 @@
 #include "studies/ep_settings.hpp"
 #include "studies/paced_cells.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <set>
@@ -65,6 +66,20 @@ bool is_atrial(int chamber) {
 
 } // namespace
 
+std::vector<double> ventricular_height_fraction(const data::HeartModel& model) {
+  const TetMesh& ep = model.ep;
+  const auto& ch = ep.point_data.at("chamber");
+  double top = 0;
+  for (int i = 0; i < ep.num_points(); ++i)
+    if (data::is_ventricular(static_cast<int>(ch(0, i))))
+      top = std::max(top, model.height_above_apex_mm(ep.points.col(i)));
+  if (top <= 0) throw Error("beat: the model's ventricles have no height above the apex");
+  std::vector<double> h(ep.num_points());
+  for (int i = 0; i < ep.num_points(); ++i)
+    h[i] = std::clamp(model.height_above_apex_mm(ep.points.col(i)) / top, 0.0, 1.0);
+  return h;
+}
+
 WholeHeartEp::WholeHeartEp(const data::HeartModel& model, const Config& cfg,
                            bool external_troponin) {
   const TetMesh& ep = model.ep;
@@ -81,7 +96,7 @@ WholeHeartEp::WholeHeartEp(const data::HeartModel& model, const Config& cfg,
   // ventricles, the atrial model in the atria; each starts from its paced limit cycle.
   const auto& chamber = ep.point_data.at("chamber");
   const auto& endo_layer = ep.point_data.at("endo_layer");
-  const auto& apicobasal = ep.point_data.at("apicobasal");
+  const std::vector<double> height = ventricular_height_fraction(model);
   std::map<std::string, ep::IonicRegion> by_model;
   std::set<std::string> in_ventricles; // models with ventricular nodes (gKs gradient)
   for (int i = 0; i < ep.num_points(); ++i) {
@@ -105,11 +120,12 @@ WholeHeartEp::WholeHeartEp(const data::HeartModel& model, const Config& cfg,
     region.initial_state = paced.state;
     prepace_beats_ = std::max(prepace_beats_, paced.beats);
     if (!paced.converged && paced.beats > 0) unconverged_.push_back(id);
-    // gKs grows linearly from the base (apico-basal 1; atria lie there too) to the apex (0).
+    // The gKs factor goes linearly from 1 at the top of the ventricles (the atria lie there too)
+    // to its apex value.
     if (shortening > 0 && in_ventricles.count(id)) {
       const double apex = apex_gks_factor(cfg, id);
       auto& f = region.scalings["gKs"];
-      for (int i : region.nodes) f.push_back(1 + (apex - 1) * (1 - apicobasal(0, i)));
+      for (int i : region.nodes) f.push_back(1 + (apex - 1) * (1 - height[i]));
       apex_gks_.emplace_back(id, apex);
     }
     regions.push_back(std::move(region));

@@ -47,4 +47,10 @@ private:
   double preparation_s_ = 0, dx_ = 0;
 };
 
+// Per EP node: height above the apex along the long axis over the ventricles' extent, clamped to
+// [0, 1] (0 apex, 1 the highest ventricular node; the atria above it 1). The apico-basal Laplace
+// coordinate of the fibres is far from linear (on the coarse heart 85% of the ventricular nodes
+// lie above 0.7), so the APD gradient along the heart's length uses this.
+std::vector<double> ventricular_height_fraction(const data::HeartModel& model);
+
 } // namespace beatfield

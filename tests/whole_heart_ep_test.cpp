@@ -70,6 +70,38 @@ TEST(PacedCells, ApexGksFactorShortensApd90ByTheSetFraction) {
   EXPECT_THROW(apex_gks_factor(cfg, "ms"), Error);
 }
 
+TEST(WholeHeartEp, HeightFractionSpreadsTheVentriclesFromApexToTop) {
+  const Config cfg =
+      settings({"model.preset=coarse", std::string("model.cache_dir=") + BEATFIELD_TEST_CACHE});
+  const data::HeartModel model = cached_model(cfg, true);
+  const std::vector<double> h = ventricular_height_fraction(model);
+  const auto& chamber = model.ep.point_data.at("chamber");
+  const auto& laplace = model.ep.point_data.at("apicobasal");
+  auto ventricle = [&](int i) { return data::is_ventricular(static_cast<int>(chamber(0, i))); };
+  double top = 0;
+  for (int i = 0; i < model.ep.num_points(); ++i)
+    if (ventricle(i)) top = std::max(top, model.height_above_apex_mm(model.ep.points.col(i)));
+  double lowest = 1, highest = 0;
+  int ventricular = 0, lower_half = 0, laplace_lower_half = 0;
+  for (int i = 0; i < model.ep.num_points(); ++i) {
+    if (!ventricle(i)) continue;
+    ++ventricular;
+    lowest = std::min(lowest, h[i]), highest = std::max(highest, h[i]);
+    lower_half += h[i] < 0.5, laplace_lower_half += laplace(0, i) < 0.5;
+    // Linear in the height along the long axis (nodes just below the apex point count as 0).
+    ASSERT_NEAR(h[i] * top, std::max(0.0, model.height_above_apex_mm(model.ep.points.col(i))),
+                1e-9 * top)
+        << "node " << i;
+  }
+  EXPECT_LT(lowest, 0.02);
+  EXPECT_DOUBLE_EQ(highest, 1.0);
+  // The ventricles' lower half holds a good share of their nodes (a truncated ellipsoidal shell
+  // widens upwards); the fibres' Laplace coordinate puts only a few percent there.
+  EXPECT_GT(lower_half, 0.25 * ventricular);
+  EXPECT_LT(lower_half, 0.6 * ventricular);
+  EXPECT_LT(laplace_lower_half, 0.1 * ventricular);
+}
+
 TEST(WholeHeartEp, OrdVentriclesAndCourtemancheAtriaActivateTheCoarseHeart) {
   const Config cfg =
       settings({"model.preset=coarse", std::string("model.cache_dir=") + BEATFIELD_TEST_CACHE,
