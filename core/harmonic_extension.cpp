@@ -66,8 +66,6 @@ Eigen::MatrixXd HarmonicExtension::apply(const Eigen::MatrixXd& values) const {
 
 Eigen::MatrixXd harmonic_extension(const TetMesh& mesh, const std::vector<int>& fixed_nodes,
                                    const Eigen::MatrixXd& values) {
-  if (values.cols() != static_cast<Eigen::Index>(fixed_nodes.size()))
-    throw Error("harmonic_extension: values and fixed nodes differ in number");
   return HarmonicExtension(mesh, fixed_nodes).apply(values);
 }
 

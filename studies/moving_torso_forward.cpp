@@ -78,8 +78,7 @@ void MovingTorsoForward::move(const Eigen::Matrix3Xd& u, const FieldMap* fibre_f
   if (keep_layer_ && remeshed_) {
     const Eigen::Matrix3Xd x = m.points + d;
     if (remesher_.crossing_nodes(x).empty())
-      if (auto carried = remesher_.moved(*conductor_, x, layer_options(config_).min_dihedral_deg,
-                                         &cost_.layer))
+      if (auto carried = remesher_.moved(*conductor_, x, &cost_.layer))
         next = std::make_unique<TetMesh>(std::move(*carried));
   }
   cost_.layer_kept = next != nullptr;

@@ -86,15 +86,15 @@ TorsoForward::TorsoForward(const data::HeartModel& model, const TetMesh& m,
                            const std::optional<BidomainConductivity>& atria,
                            const BodySurface* body)
     : conductor_(&m), passive_(label_conductivities(config, 0)), ventricles_(ventricles),
-      atria_(atria), pattern_(std::make_unique<SparsityPattern>(m.cells, m.num_points())),
+      atria_(atria), pattern_(m.cells, m.num_points()),
       ep_to_conductor_(std::move(ep_to_conductor)) {
   const auto start = std::chrono::steady_clock::now();
   const CellConductivities sigma = conductivities(m);
   body_ = body ? *body : beatfield::body_surface(model, m, extract_labelled_faces(m));
   solver_ = std::make_unique<ecg::ForwardSolver>(
-      m, [&sigma](int c) { return sigma.bulk[c]; }, *pattern_, body_.outer);
+      m, [&sigma](int c) { return sigma.bulk[c]; }, pattern_, body_.outer);
   source_ = std::make_unique<ecg::VmSource>(
-      m, [&sigma](int c) { return sigma.intra[c]; }, *pattern_);
+      m, [&sigma](int c) { return sigma.intra[c]; }, pattern_);
   setup_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
@@ -102,9 +102,9 @@ void TorsoForward::update(const TetMesh& m) {
   const auto start = std::chrono::steady_clock::now();
   const CellConductivities sigma = conductivities(m);
   solver_->update(
-      m, [&sigma](int c) { return sigma.bulk[c]; }, *pattern_);
+      m, [&sigma](int c) { return sigma.bulk[c]; }, pattern_);
   source_ = std::make_unique<ecg::VmSource>(
-      m, [&sigma](int c) { return sigma.intra[c]; }, *pattern_);
+      m, [&sigma](int c) { return sigma.intra[c]; }, pattern_);
   conductor_ = &m;
   setup_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }

@@ -76,7 +76,7 @@ private:
   std::map<int, double> passive_; // S/m per label outside the myocardium
   BidomainConductivity ventricles_;
   std::optional<BidomainConductivity> atria_;
-  std::unique_ptr<SparsityPattern> pattern_;
+  SparsityPattern pattern_;
   std::vector<int> ep_to_conductor_;
   std::unique_ptr<ecg::ForwardSolver> solver_;
   std::unique_ptr<ecg::VmSource> source_;

@@ -133,7 +133,7 @@ TEST(LayerRemesher, CarriedLayerFollowsASmallMotionExactlyAndGivesWayToARemeshFo
   Eigen::Matrix3d A;
   A << 1.02, 0.01, 0, 0, 0.99, 0.005, 0.01, 0, 0.98;
   const Eigen::Vector3d b(1, -0.5, 0.3);
-  const std::optional<TetMesh> carried = remesher.moved(first, moved(ref, A, b), 1.0, &report);
+  const std::optional<TetMesh> carried = remesher.moved(first, moved(ref, A, b), &report);
   ASSERT_TRUE(carried.has_value()) << "min dihedral " << report.min_dihedral_deg;
   // The same cells; the layer's volume is exact (wall polyhedron minus the mapped body).
   EXPECT_EQ(carried->cells, first.cells);
@@ -162,7 +162,7 @@ TEST(LayerRemesher, CarriedLayerFollowsASmallMotionExactlyAndGivesWayToARemeshFo
   const Eigen::Matrix3d turn =
       Eigen::AngleAxisd(std::numbers::pi / 3, Eigen::Vector3d::UnitZ()).matrix();
   const Eigen::Matrix3Xd far = moved(ref, turn, Eigen::Vector3d::Zero());
-  EXPECT_FALSE(remesher.moved(first, far, 1.0, &report).has_value());
+  EXPECT_FALSE(remesher.moved(first, far, &report).has_value());
   EXPECT_LT(report.min_dihedral_deg, 1.0);
   EXPECT_NO_THROW(remesher.remesh(far));
 }

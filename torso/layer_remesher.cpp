@@ -240,7 +240,6 @@ TetMesh LayerRemesher::remesh(const Eigen::Matrix3Xd& points, LayerRemeshReport*
 }
 
 std::optional<TetMesh> LayerRemesher::moved(const TetMesh& remeshed, const Eigen::Matrix3Xd& points,
-                                            double min_dihedral_deg,
                                             LayerRemeshReport* report) const {
   const auto start = std::chrono::steady_clock::now();
   const int kept = static_cast<int>(kept_nodes_.size());
@@ -289,7 +288,7 @@ std::optional<TetMesh> LayerRemesher::moved(const TetMesh& remeshed, const Eigen
   r.enclosed_mm3 = enclosed_volume(surface);
   r.seconds = seconds_since(start);
   if (report) *report = r;
-  if (!valid || r.min_dihedral_deg < min_dihedral_deg) return std::nullopt;
+  if (!valid || r.min_dihedral_deg < options_.min_dihedral_deg) return std::nullopt;
   return m;
 }
 

@@ -11,7 +11,7 @@ namespace beatfield::torso {
 
 struct LayerRemeshOptions {
   TetrahedraliseOptions tetgen{2.0, 0, true}; // surfaces are always preserved
-  double min_dihedral_deg = 1.0;              // a remesh below this is rejected
+  double min_dihedral_deg = 1.0;              // a remesh or carried layer below this is rejected
 };
 
 // What one remesh made and the checks it passed.
@@ -61,10 +61,10 @@ public:
   // A mesh made by remesh() carried to new positions without TetGen: the kept nodes at
   // `points_mm`, the layer's interior nodes by the discrete harmonic extension (over the layer's
   // edges) of the boundary's motion since `remeshed`, the layer's cells unchanged. Empty when a
-  // layer tet inverts or its minimum dihedral angle falls below `min_dihedral_deg` (a remesh is
+  // layer tet inverts or its minimum dihedral angle falls below the options' bound (a remesh is
   // due); the report holds what was found either way. The caller checks for crossings first.
   std::optional<TetMesh> moved(const TetMesh& remeshed, const Eigen::Matrix3Xd& points_mm,
-                               double min_dihedral_deg, LayerRemeshReport* report = nullptr) const;
+                               LayerRemeshReport* report = nullptr) const;
 
 private:
   SurfaceMesh boundary_at(const Eigen::Matrix3Xd& points_mm) const;
