@@ -67,12 +67,12 @@ CellQuality cell_quality(const TetMesh& mesh, int cell) {
   return q;
 }
 
-MeshQuality mesh_quality(const TetMesh& mesh) {
+MeshQuality mesh_quality(const TetMesh& mesh, double sliver_deg) {
   MeshQuality m;
   const int n = mesh.num_cells();
   if (n == 0) return m;
   double min_d = 180, min_r = 1, sum_d = 0, sum_r = 0;
-  std::vector<char> inverted(n, 0);
+  std::vector<char> inverted(n, 0), sliver(n, 0);
 #pragma omp parallel for reduction(min : min_d, min_r) reduction(+ : sum_d, sum_r)
   for (int c = 0; c < n; ++c) {
     const CellQuality q = cell_quality(mesh, c);
@@ -80,14 +80,17 @@ MeshQuality mesh_quality(const TetMesh& mesh) {
     min_r = std::min(min_r, q.radius_ratio);
     sum_d += q.min_dihedral_deg;
     sum_r += q.radius_ratio;
+    sliver[c] = q.min_dihedral_deg < sliver_deg;
     for_each_det(mesh, c, [&](double det, double) { inverted[c] |= det <= 0; });
   }
   m.min_dihedral_deg = min_d;
   m.min_radius_ratio = min_r;
   m.mean_dihedral_deg = sum_d / n;
   m.mean_radius_ratio = sum_r / n;
-  for (int c = 0; c < n; ++c)
+  for (int c = 0; c < n; ++c) {
     if (inverted[c]) m.inverted_cells.push_back(c);
+    if (sliver[c]) m.slivers.push_back(c);
+  }
   return m;
 }
 

@@ -25,7 +25,9 @@ struct MeshQuality {
   double min_dihedral_deg = 0, mean_dihedral_deg = 0;
   double min_radius_ratio = 0, mean_radius_ratio = 0;
   std::vector<int> inverted_cells; // det J <= 0 at some quadrature point (all points for P2)
+  std::vector<int> slivers;        // cells with a dihedral angle under `sliver_deg`
 };
-MeshQuality mesh_quality(const TetMesh& mesh);
+// sliver_deg: 5 deg, the built-in model's quality bar.
+MeshQuality mesh_quality(const TetMesh& mesh, double sliver_deg = 5);
 
 } // namespace beatfield

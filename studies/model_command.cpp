@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <sstream>
 
 namespace beatfield {
@@ -30,9 +31,19 @@ void report_model(const data::HeartModel& m, RunFolder& run, bool quiet) {
     const MeshQuality q = mesh_quality(*mesh);
     say("%-9s P%d: %8d nodes %9d tets, min dihedral %.2f deg, %zu inverted\n", name, mesh->order(),
         mesh->num_points(), mesh->num_cells(), q.min_dihedral_deg, q.inverted_cells.size());
+    // Where the cells under the 5 deg bar are (region junctions, docs/model.md).
+    std::map<int, int> slivers_per_label;
+    for (int c : q.slivers) ++slivers_per_label[mesh->labels[c]];
+    if (!q.slivers.empty()) {
+      say("          %zu cells under 5 deg:", q.slivers.size());
+      for (const auto& [label, count] : slivers_per_label)
+        say(" %s %d", data::label_name(label).c_str(), count);
+      say("\n");
+    }
     metrics[std::string(name) + "_nodes"] = mesh->num_points();
     metrics[std::string(name) + "_tets"] = mesh->num_cells();
     metrics[std::string(name) + "_min_dihedral_deg"] = q.min_dihedral_deg;
+    metrics[std::string(name) + "_cells_under_5_deg"] = q.slivers.size();
     min_dihedral = std::min(min_dihedral, q.min_dihedral_deg);
     inverted += q.inverted_cells.size();
   }

@@ -216,6 +216,13 @@ TEST(Cli, ModelBuildWritesMeshesPreviewAndMetrics) {
   EXPECT_GT(m["mech_nodes"].get<int>(), m["mech_tets"].get<int>()); // P2: more nodes than tets
   EXPECT_GT(m["conductor_nodes"].get<int>(), m["ep_nodes"].get<int>());
   EXPECT_GT(m["min_dihedral_deg"].get<double>(), 0.5);
+  // Cells under the 5 deg bar (issue: the region junctions) stay a small minority, and their
+  // count agrees with each mesh's minimum angle.
+  for (const std::string mesh : {"conductor", "ep", "mech"}) {
+    const int slivers = m[mesh + "_cells_under_5_deg"].get<int>();
+    EXPECT_EQ(slivers > 0, m[mesh + "_min_dihedral_deg"].get<double>() < 5) << mesh;
+    EXPECT_LT(slivers, 1e-3 * m[mesh + "_tets"].get<double>()) << mesh;
+  }
   EXPECT_EQ(m["la_openings"].get<int>(), 3); // the left veins share an ostium (model_test)
 }
 

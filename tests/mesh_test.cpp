@@ -126,6 +126,12 @@ TEST(Quality, RegularAndCornerTetrahedra) {
   const TetMesh sliver = single_tet({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.5, 0.5, 1e-9}});
   EXPECT_LT(cell_quality(sliver, 0).min_dihedral_deg, 1e-3);
   EXPECT_LT(cell_quality(sliver, 0).radius_ratio, 1e-6);
+  // The regular tet's 70.5 deg passes any bar below it; the corner tet's smallest, 54.7 deg,
+  // fails a bar of 60 deg; the sliver fails the default 5 deg.
+  EXPECT_TRUE(mesh_quality(regular, 60).slivers.empty());
+  EXPECT_EQ(mesh_quality(corner, 60).slivers, std::vector<int>{0});
+  EXPECT_TRUE(mesh_quality(corner).slivers.empty());
+  EXPECT_EQ(mesh_quality(sliver).slivers, std::vector<int>{0});
 }
 
 TEST(Quality, InvertedCellsAreDetected) {
