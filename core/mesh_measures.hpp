@@ -27,7 +27,7 @@ struct MeshQuality {
   std::vector<int> inverted_cells; // det J <= 0 at some quadrature point (all points for P2)
   std::vector<int> slivers;        // cells with a dihedral angle under `sliver_deg`
 };
-// sliver_deg: 5 deg, the built-in model's quality bar.
-MeshQuality mesh_quality(const TetMesh& mesh, double sliver_deg = 5);
+constexpr double kQualityBarDeg = 5; // the built-in model's bar on the minimum dihedral angle
+MeshQuality mesh_quality(const TetMesh& mesh, double sliver_deg = kQualityBarDeg);
 
 } // namespace beatfield

@@ -31,11 +31,11 @@ void report_model(const data::HeartModel& m, RunFolder& run, bool quiet) {
     const MeshQuality q = mesh_quality(*mesh);
     say("%-9s P%d: %8d nodes %9d tets, min dihedral %.2f deg, %zu inverted\n", name, mesh->order(),
         mesh->num_points(), mesh->num_cells(), q.min_dihedral_deg, q.inverted_cells.size());
-    // Where the cells under the 5 deg bar are (region junctions, docs/model.md).
+    // Where the cells under the quality bar are (docs/model.md, "Known limits").
     std::map<int, int> slivers_per_label;
     for (int c : q.slivers) ++slivers_per_label[mesh->labels[c]];
     if (!q.slivers.empty()) {
-      say("          %zu cells under 5 deg:", q.slivers.size());
+      say("          %zu cells under %g deg:", q.slivers.size(), kQualityBarDeg);
       for (const auto& [label, count] : slivers_per_label)
         say(" %s %d", data::label_name(label).c_str(), count);
       say("\n");

@@ -216,8 +216,8 @@ TEST(Cli, ModelBuildWritesMeshesPreviewAndMetrics) {
   EXPECT_GT(m["mech_nodes"].get<int>(), m["mech_tets"].get<int>()); // P2: more nodes than tets
   EXPECT_GT(m["conductor_nodes"].get<int>(), m["ep_nodes"].get<int>());
   EXPECT_GT(m["min_dihedral_deg"].get<double>(), 0.5);
-  // Cells under the 5 deg bar (issue: the region junctions) stay a small minority, and their
-  // count agrees with each mesh's minimum angle.
+  // Cells under the 5 deg bar stay a small minority, and their count agrees with each mesh's
+  // minimum angle.
   for (const std::string mesh : {"conductor", "ep", "mech"}) {
     const int slivers = m[mesh + "_cells_under_5_deg"].get<int>();
     EXPECT_EQ(slivers > 0, m[mesh + "_min_dihedral_deg"].get<double>() < 5) << mesh;
