@@ -115,14 +115,21 @@ SolidSolver::SolidSolver(SolidProblem problem, NewtonOptions options)
 SolidSolver::~SolidSolver() = default;
 
 Eigen::Matrix3Xd SolidSolver::gauss_point_positions() const {
+  return gauss_point_positions(problem_.mesh.points);
+}
+
+Eigen::Matrix3Xd SolidSolver::gauss_point_positions(const Eigen::Matrix3Xd& points) const {
   const QuadratureRule& rule = tet_quadrature(problem_.quadrature_degree);
   const TetMesh& mesh = problem_.mesh;
+  if (points.cols() != mesh.num_points())
+    throw Error("solid: " + std::to_string(points.cols()) + " node positions for " +
+                std::to_string(mesh.num_points()) + " nodes");
   Eigen::Matrix3Xd X(3, num_gauss_points());
   for (int c = 0; c < mesh.num_cells(); ++c)
     for (int q = 0; q < nq_; ++q) {
       const Eigen::VectorXd N = tet_shape(2, rule.points[q]);
       Eigen::Vector3d x = Eigen::Vector3d::Zero();
-      for (int a = 0; a < 10; ++a) x += N[a] * mesh.points.col(mesh.cells(a, c));
+      for (int a = 0; a < 10; ++a) x += N[a] * points.col(mesh.cells(a, c));
       X.col(size_t(c) * nq_ + q) = x;
     }
   return X;

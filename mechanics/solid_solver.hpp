@@ -106,8 +106,10 @@ public:
   int num_dofs() const { return kSolidDofs * problem_.mesh.num_points(); }
   int num_gauss_points() const { return static_cast<int>(gauss_weight_.size()); }
   int gauss_points_per_cell() const { return nq_; }
-  // Reference positions (mm) of the Gauss points, cell-major.
+  // Reference positions (mm) of the Gauss points, cell-major; or their positions with the nodes
+  // at `points_mm` (3 x nodes), e.g. in the imaged geometry of an unloaded reference.
   Eigen::Matrix3Xd gauss_point_positions() const;
+  Eigen::Matrix3Xd gauss_point_positions(const Eigen::Matrix3Xd& points_mm) const;
 
   void set_pressure(int surface, double pressure_kPa);
   double pressure(int surface) const { return pressure_kPa_.at(surface); }

@@ -10,6 +10,7 @@
 #include "studies/beat_record.hpp"
 #include "studies/conductor_motion.hpp"
 #include "studies/electromechanics.hpp"
+#include "studies/heart_inflation.hpp"
 #include "studies/heart_mechanics.hpp"
 #include "studies/heart_motion.hpp"
 #include "studies/hemodynamics_report.hpp"
@@ -19,6 +20,8 @@
 #include "studies/whole_heart_ep.hpp"
 
 #include <cmath>
+#include <cstring>
+#include <map>
 
 namespace beatfield {
 namespace {
@@ -26,6 +29,9 @@ namespace {
 // Mean atrial active tension above which the atria count as contracting (a few % of the atrial
 // twitch's peak; diastolic tension is zero).
 constexpr double kAtrialSystoleTension_kPa = 1.0;
+
+// Prefix of the reload's metrics in the beat's state.
+constexpr const char* kReloadMetric = "reload_metric.";
 
 // The torso's part of the dynamic beat: the conductor's myocardium, valve plane and fat follow
 // the solid (P2 interpolation), the rest of the heart its harmonic extension, the layer is
@@ -204,12 +210,11 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   newton.reuse_contraction = cfg.get_double("mech.newton_reuse_contraction");
   newton.anderson_depth = cfg.get_int("mech.newton_anderson_depth");
   newton.relative_tolerance = 1e-6;
-  SolidSolver solid(h.problem, newton);
-  say("heart solid: " + std::to_string(h.problem.mesh.num_cells()) + " P2 tets, " +
-      std::to_string(solid.num_dofs()) + " unknowns");
-
-  solid.set_verbose(!quiet); // Newton lines: minutes of silence otherwise
-  // Each cavity's volume before and after the inflation: the chambers' passive compliance.
+  newton.verbose = !quiet; // Newton lines: minutes of silence otherwise
+  // The imaged geometry: the diastatic heart the conductor, the EP mesh and its fibres are built on
+  // (the solid's reference unless mech.reference is unloaded).
+  const TetMesh imaged = h.problem.mesh;
+  // Each cavity's volume imaged, unloaded and inflated: the chambers' passive compliance.
   const char* chamber_names[] = {"lv", "rv", "la", "ra"};
   auto record_volumes = [&](const std::string& when, const Eigen::Matrix3Xd& x) {
     std::string line = when + " cavity volumes:";
@@ -222,13 +227,17 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     }
     say(line);
   };
-  record_volumes("reference", solid.current_points());
-  NewmarkOptions newmark;
-  newmark.gamma = cfg.get_double("mech.newmark_gamma");
-  newmark.beta = 0.25 * (newmark.gamma + 0.5) * (newmark.gamma + 0.5);
-  newmark.rayleigh_at_reference = cfg.get_string("mech.rayleigh_stiffness") == "reference";
-  // A restart takes the state after the inflation and the steps so far from its checkpoint.
-  // Without one, the state after the same inflation may be cached.
+  InflationSettings inflation;
+  inflation.load_steps = cfg.get_int("mech.reload_steps");
+  inflation.dt_ms = cfg.get_double("mech.dt_ms");
+  inflation.newmark.gamma = cfg.get_double("mech.newmark_gamma");
+  inflation.newmark.beta = 0.25 * (inflation.newmark.gamma + 0.5) * (inflation.newmark.gamma + 0.5);
+  inflation.newmark.rayleigh_at_reference =
+      cfg.get_string("mech.rayleigh_stiffness") == "reference";
+  inflation.newton = newton;
+  inflation.say = say;
+  // A restart takes the reference, the state after the inflation and the steps so far from its
+  // checkpoint. Without one, the state after the same inflation may be cached.
   const std::string restart_from = cfg.get_string("beat.restart_from");
   const ReloadCache reload_cache(cfg, model.hash);
   const bool use_reload_cache = restart_from.empty() && cfg.get_bool("beat.reload_cache");
@@ -239,45 +248,53 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     saved = reload_cache.load();
   const bool reloaded_from_cache = restart_from.empty() && saved;
   run.set_metric("reload_from_cache", reloaded_from_cache ? 1.0 : 0.0);
+  const Eigen::Index n_solid = h.problem.mesh.num_points();
+  std::unique_ptr<SolidSolver> solid_built;
+  // How the diastatic state was reached: also kept in the state, so a cached start reports it.
+  std::map<std::string, double> reload_metrics;
   if (saved) {
-    solid.start_dynamics(newmark);
-  } else { // the passive inflation to the diastatic pressures
-    say("inflating to the diastatic pressures in " +
-        std::to_string(cfg.get_int("mech.reload_steps")) +
-        " load steps (minutes on the coarse preset)");
+    for (const std::string& key : saved->keys())
+      if (key.rfind(kReloadMetric, 0) == 0)
+        reload_metrics[key.substr(std::strlen(kReloadMetric))] = saved->scalar(key);
+    h.problem.mesh.points =
+        saved->vector("beat.reference_points_mm", 3 * n_solid).reshaped(3, n_solid);
+    solid_built = std::make_unique<SolidSolver>(h.problem, newton);
+    solid_built->start_dynamics(inflation.newmark);
+  } else {
     RunFolder::Stage stage(run, "reload");
     const auto reload_start = std::chrono::steady_clock::now();
-    auto set_load = [&](double s) {
-      for (int k = 0; k < 4; ++k)
-        solid.set_pressure(k, s * kDiastaticPressures_mmHg[k] * mechanics::kKpaPerMmHg);
-    };
-    const LoadPathReport r = solid.solve_load_path(set_load, cfg.get_int("mech.reload_steps"), 1);
-    say("inflated statically to " + std::to_string(r.reached) + " of the diastatic pressures: " +
-        std::to_string(r.newton_iterations) + " Newton iterations");
-    solid.start_dynamics(newmark);
-    if (!r.completed) {
-      // The rest as a Newmark ramp over 20 ms and 10 ms held: the mass term regularises what
-      // the static tangent cannot (soft fat and thin atrial wall near a limit point).
-      say("static inflation stopped (" + r.failure + "); the rest ramped dynamically");
-      const double dt = cfg.get_double("mech.dt_ms"), ramp_ms = 20, hold_ms = 10;
-      for (double t = 0; t < ramp_ms + hold_ms - 1e-9;) {
-        bool done = false;
-        for (double sub = dt; !done && sub >= dt / 8; sub *= 0.5) {
-          set_load(r.reached + (1 - r.reached) * std::min(1.0, (t + sub) / ramp_ms));
-          const NewtonReport n = solid.advance(sub);
-          if (n.converged) done = true, t += sub;
-        }
-        if (!done)
-          throw Error("mechanics: the passive inflation to the diastatic pressures failed at " +
-                      std::to_string(r.reached + (1 - r.reached) * std::min(1.0, t / ramp_ms)) +
-                      " of them (static: " + r.failure + "; then dynamically at " +
-                      std::to_string(t) + " ms)");
-      }
-      run.set_metric("reload_static_fraction", r.reached);
+    if (cfg.get_string("mech.reference") == "unloaded") {
+      say("unloading: the reference that the diastatic pressures inflate to the imaged heart "
+          "(Sellier's fixed point, an inflation per iteration; minutes on the coarse preset)");
+      HeartUnloading u =
+          unload_heart(h.problem, inflation, cfg.get_double("mech.unloading_tolerance_mm"),
+                       cfg.get_int("mech.unloading_max_iterations"),
+                       cfg.get_string("mech.unloaded_part") == "ventricles");
+      reload_metrics = {{"unloading_iterations", u.report.iterations},
+                        {"unloading_max_error_mm", u.report.max_error_mm},
+                        {"unloading_converged", u.report.converged ? 1 : 0},
+                        {"unloading_newton_iterations", u.newton_iterations}};
+      if (!u.report.converged)
+        say("unloading stopped (" + u.report.failure +
+            "): the beat starts from the last reference "
+            "inflated, " +
+            std::to_string(u.report.max_error_mm) + " mm from the imaged heart at most");
+      solid_built = std::move(u.solver);
+    } else {
+      say("inflating the imaged heart to the diastatic pressures in " +
+          std::to_string(inflation.load_steps) + " load steps (minutes on the coarse preset)");
+      solid_built = std::make_unique<SolidSolver>(h.problem, newton);
+      reload_metrics["reload_static_fraction"] =
+          inflate_to_diastasis(*solid_built, inflation).static_fraction;
     }
     cost.reload_s = seconds_since(reload_start);
   }
-  const Eigen::Index n_solid = h.problem.mesh.num_points();
+  for (const auto& [name, value] : reload_metrics) run.set_metric(name, value);
+  SolidSolver& solid = *solid_built;
+  say("heart solid: " + std::to_string(h.problem.mesh.num_cells()) + " P2 tets, " +
+      std::to_string(solid.num_dofs()) + " unknowns");
+  record_volumes("imaged", imaged.points);
+  record_volumes("reference", h.problem.mesh.points);
   const Eigen::Matrix3Xd x_start =
       saved ? Eigen::Matrix3Xd(
                   saved->vector("beat.diastatic_points_mm", 3 * n_solid).reshaped(3, n_solid))
@@ -292,9 +309,12 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   const mechanics::ClosedLoopCirculation loop(params);
   mechanics::CavityCirculationCoupling coupling(solid, h.chambers, loop, 0,
                                                 beat_start_circulation(loop));
-  const ElectromechanicalMapping mapping(model.ep, h.problem.mesh, solid.gauss_point_positions(),
-                                         solid.gauss_points_per_cell());
-  run.set_metric("ep_outside_mechanics_mm", mapping.max_ep_outside_mm());
+  // Located in the imaged geometry, where the EP mesh lies; the tension's fibre stretch from the
+  // solid's reference.
+  const ElectromechanicalMapping located(
+      model.ep, imaged, solid.gauss_point_positions(imaged.points), solid.gauss_points_per_cell());
+  const ElectromechanicalMapping mapping = located.with_reference(solid.problem().mesh);
+  run.set_metric("ep_outside_mechanics_mm", located.max_ep_outside_mm());
   // Ventricles and atria have their own tension models (the reference study: Land 2017 and Rice
   // 2008 with rat parameters).
   const auto tension = ep::make_tension_model(cfg.get_string("mech.tension_model"),
@@ -325,6 +345,8 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     beat.save_state(state);
     record.save(state);
     state.put("beat.diastatic_points_mm", Eigen::VectorXd(x_start.reshaped()));
+    state.put("beat.reference_points_mm", Eigen::VectorXd(h.problem.mesh.points.reshaped()));
+    for (const auto& [name, value] : reload_metrics) state.put(kReloadMetric + name, value);
     return state;
   };
   if (saved) {
@@ -344,14 +366,15 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   const double checkpoint_every = cfg.get_double("beat.checkpoint_every_ms");
   auto write_checkpoint = [&] { beat_state().write(run.file("checkpoint.h5")); };
 
-  const HeartMotion motion(h.problem.mesh, model.apex_mm, model.long_axis);
-  io::XdmfWriter heart_series(run.file("heart.xdmf"), h.problem.mesh, true);
+  const HeartMotion motion(imaged, model.apex_mm, model.long_axis);
+  // Displacements from the imaged geometry: what the conductor and the static variants move by.
+  io::XdmfWriter heart_series(run.file("heart.xdmf"), imaged, true);
   io::XdmfWriter vm_series(run.file("vm.xdmf"), model.ep, true);
   auto write_frames = [&](double t, const Eigen::Matrix3Xd& x, bool heart_frame, bool vm_frame) {
-    const Eigen::Matrix3Xd u = x - h.problem.mesh.points;
+    const Eigen::Matrix3Xd u = x - imaged.points;
     if (heart_frame) heart_series.write_frame(t, {{"displacement_mm", u}}, {}, &x);
     if (vm_frame) {
-      const Eigen::Matrix3Xd y = model.ep.points + mapping.displacement_at_ep(u);
+      const Eigen::Matrix3Xd y = model.ep.points + located.displacement_at_ep(u);
       vm_series.write_frame(t,
                             {{"vm_mV", ep.potential_mV().transpose()},
                              {"tension_kPa", beat.tension_kPa().transpose()},
@@ -362,11 +385,11 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   std::unique_ptr<DynamicTorso> torso;
   if (with_torso) {
     RunFolder::Stage stage(run, "torso_setup");
-    torso = std::make_unique<DynamicTorso>(model, cfg, heart, mapping, h.problem.mesh, run);
+    torso = std::make_unique<DynamicTorso>(model, cfg, heart, located, imaged, run);
   }
   const double ecg_every = cfg.get_double("beat.output_every_ms");
   auto record_ecg = [&](double t, const Eigen::Matrix3Xd& x) {
-    if (torso) torso->record(t, x - h.problem.mesh.points, ep.potential_mV());
+    if (torso) torso->record(t, x - imaged.points, ep.potential_mV());
   };
   std::vector<mechanics::HemodynamicSample>& samples = record.samples;
   const double t_first = beat.time_ms();

@@ -59,16 +59,32 @@ ElectromechanicalMapping::ElectromechanicalMapping(const TetMesh& ep, const TetM
     const Eigen::VectorXd n = mechanics::shape_values(mech, at);
     for (int k = 0; k < 10; ++k) w.emplace_back(i, mech.cells(k, at.cell), n(k));
     ep_cell_[i] = at.cell;
-    // F is linear in a P2 tet: its value at the centroid is its mean over the cell. At a corner
-    // of a distorted cell the extrapolated gradient gave fibre stretches of 0.44 and 1.92 in the
-    // coarse heart's isovolumic contraction where no cell mean lay outside 0.64-1.40.
-    mechanics::PointLocation centre = at;
-    centre.barycentric.setConstant(0.25);
-    ep_gradient_[i] = mechanics::shape_gradients(mech, centre);
   }
   mech_to_ep_.resize(ep.num_points(), mech.num_points());
   mech_to_ep_.setFromTriplets(w.begin(), w.end());
   ep_fibre_ = ep.point_data.at("fibre");
+  set_gradients();
+}
+
+void ElectromechanicalMapping::set_gradients() {
+  // F is linear in a P2 tet: its value at the centroid is its mean over the cell. At a corner
+  // of a distorted cell the extrapolated gradient gave fibre stretches of 0.44 and 1.92 in the
+  // coarse heart's isovolumic contraction where no cell mean lay outside 0.64-1.40.
+  mechanics::PointLocation centre;
+  centre.barycentric.setConstant(0.25);
+  for (size_t i = 0; i < ep_cell_.size(); ++i) {
+    centre.cell = ep_cell_[i];
+    ep_gradient_[i] = mechanics::shape_gradients(mech_, centre);
+  }
+}
+
+ElectromechanicalMapping ElectromechanicalMapping::with_reference(const TetMesh& reference) const {
+  if (reference.order() != 2 || reference.num_cells() != mech_.num_cells() ||
+      reference.num_points() != mech_.num_points() || reference.cells != mech_.cells)
+    throw Error("EM mapping: the reference configuration has other cells than the mesh located in");
+  ElectromechanicalMapping m(*this, reference);
+  m.set_gradients();
+  return m;
 }
 
 Eigen::VectorXd ElectromechanicalMapping::tension_at_gauss_points(const Eigen::VectorXd& v) const {

@@ -35,10 +35,20 @@ public:
                         const Eigen::Matrix3Xd& velocity_mm_per_ms, Eigen::VectorXd& stretch,
                         Eigen::VectorXd& stretch_rate_per_ms) const;
 
+  // The same maps with F taken against another configuration of the mechanics mesh (same cells):
+  // located in the imaged geometry, strained from the unloaded reference the solid is built on.
+  ElectromechanicalMapping with_reference(const TetMesh& reference) const;
+
   double max_ep_outside_mm() const { return ep_outside_mm_; }       // EP nodes outside mechanics
   double max_gauss_outside_mm() const { return gauss_outside_mm_; } // Gauss points outside EP
 
 private:
+  ElectromechanicalMapping(const ElectromechanicalMapping& located, const TetMesh& mech)
+      : ep_to_gauss_(located.ep_to_gauss_), mech_to_ep_(located.mech_to_ep_),
+        ep_cell_(located.ep_cell_), ep_gradient_(located.ep_gradient_),
+        ep_fibre_(located.ep_fibre_), mech_(mech), ep_outside_mm_(located.ep_outside_mm_),
+        gauss_outside_mm_(located.gauss_outside_mm_) {}
+  void set_gradients(); // dN/dX of each EP node's cell at its centroid, from mech_
   Eigen::Matrix3d gradient_at(int ep_node, const Eigen::Matrix3Xd& field) const;
   SparseMatrix ep_to_gauss_, mech_to_ep_; // interpolation weights
   // Per EP node: its mechanics cell and dN/dX there (10 x 3), for F.

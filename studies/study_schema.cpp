@@ -150,6 +150,23 @@ const Schema& study_schema() {
                        "indefinite; the coarse heart's atrial systole then stalled at 68.5 ms)"));
     s.add(integer_setting("mech.reload_steps", 4, 1, 1000,
                           "load steps of the passive inflation to the diastatic pressures"));
+    s.add(choice_setting("mech.reference", "unloaded", {"unloaded", "imaged"},
+                         "the solid's stress-free reference: unloaded (Sellier's backward "
+                         "displacement, so that the diastatic pressures inflate it to the imaged "
+                         "heart) or the imaged heart itself (then inflated beyond it)"));
+    s.add(number_setting("mech.unloading_tolerance_mm", 1.0, "mm", 1e-6, 10,
+                         "unloading: at convergence the inflated reference lies within this of "
+                         "the imaged heart at every node the last update moved in full, and "
+                         "within a tenth of it on average (on the coarse heart a few fat nodes "
+                         "stay 0.9 mm off while the mean falls to 0.003 mm)"));
+    s.add(choice_setting("mech.unloaded_part", "ventricles", {"ventricles", "heart"},
+                         "unloading: the nodes moved to their unloaded positions, those of the "
+                         "ventricles, valve plane and fat off the atria (the atria keep their "
+                         "imaged reference: on the coarse heart the fixed point diverges in their "
+                         "thin walls), or every node"));
+    s.add(integer_setting("mech.unloading_max_iterations", 12, 1, 100,
+                          "unloading: fixed-point iterations (an inflation each) at most; the "
+                          "beat then starts from the last reference inflated"));
     s.add(
         choice_setting("mech.pericardium", "robin", {"contact", "robin", "robin-contact", "none"},
                        "the pericardium: penalty contact of the epicardium with the sac, normal "

@@ -467,6 +467,15 @@ TEST(Cli, DynamicBeatOnTheCoarseModelMovesTheConductorEveryFrame) {
   const auto m = json_of(out / "metrics.json");
   EXPECT_EQ(m["step_cuts"].get<int>(), 0);
   EXPECT_EQ(m["coupling_steps"].get<int>(), 12);
+  // The unloaded reference: the diastatic pressures inflate it back to the imaged ventricles. A
+  // mean nodal error under 0.1 mm over about 10^4 mm^2 of endocardium is under 1 mL (< 1%); the
+  // soft passive law takes more than 5% of volume to 7.3 mmHg (14% from the imaged heart).
+  EXPECT_EQ(m["unloading_converged"].get<double>(), 1.0);
+  for (const std::string v : {"lv", "rv"}) {
+    const double imaged = m[v + "_imaged_volume_ml"].get<double>();
+    EXPECT_NEAR(m[v + "_diastatic_volume_ml"].get<double>(), imaged, 0.01 * imaged) << v;
+    EXPECT_LT(m[v + "_reference_volume_ml"].get<double>(), 0.95 * imaged) << v;
+  }
   EXPECT_GT(m["min_det_F"].get<double>(), 0.0);
   EXPECT_GE(m["layer_kept_frames"].get<int>(), 1);
   EXPECT_GT(m["forward_solve_iterations_mean"].get<double>(), 1.0); // kept factors were used

@@ -105,6 +105,37 @@ TEST(EmMapping, QuadraticDisplacementReachesTheEpNodesExactlyAndFTheCellMean) {
   EXPECT_EQ(map.max_ep_outside_mm(), 0.0);
 }
 
+// An unloaded reference X = A^-1 x_img and a current state x = B x_img: the mapping located in
+// the imaged geometry, rebased on the reference, gives F = dx/dX = B A (the fibre stretch the
+// tension sees); the located one gives dx/dx_img = B (what pushes the conductor's fibres).
+TEST(EmMapping, RebasedOnAReferenceItStrainsFromThatReference) {
+  const Meshes m = unit_cube();
+  const ElectromechanicalMapping located(m.ep, m.mech, m.gauss, m.per_cell);
+  Eigen::Matrix3d A, B;
+  A << 1.1, 0.05, 0.0, -0.02, 0.95, 0.03, 0.0, 0.04, 1.05;
+  B << 0.9, 0.0, 0.06, 0.02, 1.12, 0.0, -0.03, 0.01, 0.97;
+  TetMesh reference = m.mech;
+  reference.points = A.inverse() * m.mech.points;
+  const ElectromechanicalMapping strained = located.with_reference(reference);
+  const Eigen::Matrix3Xd x = B * m.mech.points;
+  const Eigen::Matrix3Xd zero = Eigen::Matrix3Xd::Zero(3, m.mech.num_points());
+  Eigen::VectorXd from_reference, from_image, rate;
+  strained.fibre_kinematics(x - reference.points, zero, from_reference, rate);
+  located.fibre_kinematics(x - m.mech.points, zero, from_image, rate);
+  const auto& fibre = m.ep.point_data.at("fibre");
+  for (int i = 0; i < m.ep.num_points(); ++i) {
+    const Eigen::Vector3d f0 = fibre.col(i);
+    ASSERT_NEAR(from_reference(i), (B * A * f0).norm(), 1e-12) << i;
+    ASSERT_NEAR(from_image(i), (B * f0).norm(), 1e-12) << i;
+  }
+  // Both interpolate displacements with the weights found in the imaged geometry.
+  const Eigen::Matrix3Xd u = x - reference.points;
+  EXPECT_LT((strained.displacement_at_ep(u) - located.displacement_at_ep(u)).norm(), 1e-12);
+  TetMesh other = reference;
+  other.cells.col(0).swap(other.cells.col(1));
+  EXPECT_THROW(located.with_reference(other), Error);
+}
+
 TEST(EmMapping, PointsOutsideTakeTheNearestCellOrFailClearly) {
   const TetMesh box = make_box_mesh(1, 1, 1, 2, 2, 2);
   const mechanics::PointLocator locate(box);

@@ -21,6 +21,12 @@ Eigen::VectorXd StateArrays::vector(const std::string& key, long size) const {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
+std::vector<std::string> StateArrays::keys() const {
+  std::vector<std::string> k;
+  for (const auto& entry : arrays_) k.push_back(entry.first);
+  return k;
+}
+
 void StateArrays::write(const std::filesystem::path& file) const {
   const std::filesystem::path part = file.string() + ".part";
   const hid_t h5 = H5Fcreate(part.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
