@@ -8,4 +8,6 @@ target_compile_definitions(beatfield_tests PRIVATE BEATFIELD_SHARED_DATA="${BEAT
   BEATFIELD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(beatfield_tests beatfield)
 include(GoogleTest)
-gtest_discover_tests(beatfield_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# 20 minutes a test: the coarse dynamic beat unloads the heart from scratch in a fresh cache, and
+# shares the 2 cores with the other tests (it timed out at 10 minutes with a beat beside them).
+gtest_discover_tests(beatfield_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200)
