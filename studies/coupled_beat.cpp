@@ -165,8 +165,10 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   WholeHeartEp heart(model, cfg, cfg.get_string("mech.troponin_coupling") == "strong");
   run.add_stage_time("ep_preparation", heart.preparation_seconds());
   ep::MonodomainSolver& ep = heart.solver();
+  run.set_metric("fast_endocardial_cells", heart.fast_endocardial_cells());
 
   HeartTissue tissue;
+  tissue.myocardium_law = cfg.get_string("mech.myocardium_law");
   tissue.valve_mu_kPa = cfg.get_double("mech.valve_mu_kPa");
   tissue.fat_mu_kPa = cfg.get_double("mech.fat_mu_kPa");
   tissue.active_sheet_fraction = cfg.get_double("mech.active_sheet_fraction");

@@ -48,6 +48,7 @@ void run_heart_beat(const Config& cfg, RunFolder& run, bool quiet) {
   for (const auto& [id, factor] : heart.apex_gks_factors())
     run.set_metric("apex_gks_factor_" + id, factor);
   run.set_metric("prepace_beats", heart.prepace_beats());
+  run.set_metric("fast_endocardial_cells", heart.fast_endocardial_cells());
   run.set_metric("prepace_converged", heart.unconverged_models().empty());
   for (const std::string& id : heart.unconverged_models())
     say("warning: " + id + " did not reach its limit cycle in ep.prepace_max_beats = " +

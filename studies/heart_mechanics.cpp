@@ -93,8 +93,8 @@ HeartSolid heart_solid(const data::HeartModel& model, const HeartTissue& tissue)
   std::vector<int> new_of_old(full.num_points(), -1);
   for (size_t i = 0; i < h.model_node.size(); ++i) new_of_old[h.model_node[i]] = int(i);
 
-  const auto myocardium =
-      std::shared_ptr<const HyperelasticLaw>(make_law("usyk", {}, "heart myocardium"));
+  const auto myocardium = std::shared_ptr<const HyperelasticLaw>(
+      make_law(tissue.myocardium_law, {}, "heart myocardium"));
   auto neo = [](double mu) {
     return std::shared_ptr<const HyperelasticLaw>(
         make_law("neo-hookean", {{"mu_kPa", mu}}, "heart passive tissue"));

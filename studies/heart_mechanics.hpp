@@ -4,6 +4,7 @@
 #include "mechanics/solid_problem.hpp"
 
 #include <array>
+#include <string>
 #include <vector>
 
 namespace beatfield {
@@ -11,18 +12,19 @@ namespace beatfield {
 // Shear moduli of the heart's passive tissue (neo-Hookean) and the myocardium's cross-fibre
 // active stress (fractions of the fibre tension, RegionMaterial).
 struct HeartTissue {
-  double valve_mu_kPa = 50; // valve plane and annulus
-  double fat_mu_kPa = 2;    // epicardial fat
+  std::string myocardium_law = "usyk"; // a make_law name with its default parameters
+  double valve_mu_kPa = 50;            // valve plane and annulus
+  double fat_mu_kPa = 2;               // epicardial fat
   double active_sheet_fraction = 0, active_normal_fraction = 0;
 };
 
 // The solid of a heart model's mechanics mesh, solved on the cardiac tissue alone: myocardium
-// (Usyk 2000 with Gurev 2015 parameters in each cell's fibre/sheet/normal frame), valves and
-// annulus and epicardial fat (neo-Hookean, `HeartTissue`). The vessel stubs and the surrounding
-// shell are not solved: the nodes where the vessels join the heart are held (the great vessels
-// tether the heart; `vessel_joins` lets a caller replace that by springs), and the shell's inner
-// surface is the fixed pericardial obstacle. A pressure surface per cavity (its endocardium) and
-// the four closed cavities as FE chambers (LV, RV, LA, RA).
+// (by default Usyk 2000 with Gurev 2015 parameters, in each cell's fibre/sheet/normal frame),
+// valves and annulus and epicardial fat (neo-Hookean, `HeartTissue`). The vessel stubs and the
+// surrounding shell are not solved: the nodes where the vessels join the heart are held (the great
+// vessels tether the heart; `vessel_joins` lets a caller replace that by springs), and the shell's
+// inner surface is the fixed pericardial obstacle. A pressure surface per cavity (its endocardium)
+// and the four closed cavities as FE chambers (LV, RV, LA, RA).
 struct HeartSolid {
   SolidProblem problem;
   std::vector<mechanics::FeChamber> chambers;

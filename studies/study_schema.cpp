@@ -75,6 +75,15 @@ const Schema& study_schema() {
                          "target conduction velocity along fibres"));
     s.add(number_setting("ep.cv_across_mm_per_s", 550.0, "mm/s", 10, 10000,
                          "target conduction velocity across fibres"));
+    s.add(
+        number_setting("ep.fast_endocardial_cv_mm_per_s", 0.0, "mm/s", 0, 10000,
+                       "Purkinje-like fast endocardial layer: the ventricular cells with a "
+                       "face on the LV or RV endocardium conduct isotropically at about this "
+                       "velocity (conductivity scaled by its square over ep.cv_along_mm_per_s), "
+                       "spreading the root sites' activation over the endocardium (0: no layer)"));
+    s.add(number_setting("ep.fast_endocardial_height", 0.9, "", 0, 1,
+                         "fast endocardial layer: up to this fraction of the ventricles' height "
+                         "above the apex (the base above it activates last, Durrer et al. 1970)"));
     s.add({"ep.cache_dir", std::string("runs/cache"), "",
            "folder of cached calibrations (conductivities per model, dx, dt)"});
     s.add(number_setting("beat.duration_ms", 600.0, "ms", 1, 1e5, "simulated time of the beat"));
@@ -114,11 +123,13 @@ const Schema& study_schema() {
                           "modified Newton: each step on the last factorization is combined with "
                           "up to this many earlier ones (Anderson acceleration) so that the modes "
                           "the old tangent misses converge without a new factorization (0: off)"));
-    s.add(number_setting("mech.newton_tolerance_mN", 1e-2, "mN", 1e-12, 1e3,
+    s.add(number_setting("mech.newton_tolerance_mN", 0.1, "mN", 1e-12, 1e3,
                          "Newton of the heart stops when the residual norm is below this (or 1e-6 "
                          "of its first value); through the step's tangent (mass / (beta dt^2) and "
                          "Rayleigh damping, above 10 mN/mm per node for dt <= 2 ms) that is a "
-                         "displacement error below 1e-3 mm"));
+                         "displacement error below 1e-2 mm (the coarse beat to 420 ms: EF, "
+                         "volumes and pressures as at 0.01 mN to four digits, 24% fewer Newton "
+                         "iterations)"));
     s.add(integer_setting("mech.gmres_max_iterations", 40, 2, 1000,
                           "umfpack-gmres and block: GMRES iteration cap; a quarter of it used "
                           "makes the next Newton iteration refactorize"));
@@ -215,6 +226,10 @@ const Schema& study_schema() {
                          "myocardium: active stress along the sheet-normal (in the wall, across "
                          "the fibres) as a fraction of the fibre tension (Lin & Yin 1998 measured "
                          "about 0.4)"));
+    s.add(choice_setting("mech.myocardium_law", "usyk", {"usyk", "guccione", "holzapfel-ogden"},
+                         "passive law of the myocardium with its published parameters: Usyk et "
+                         "al. 2000 with Gurev et al. 2015's (the reference study's), Guccione et "
+                         "al. 1991 (canine, transversely isotropic) or Holzapfel & Ogden 2009"));
     s.add(number_setting("mech.valve_mu_kPa", 50.0, "kPa", 1e-3, 1e5,
                          "shear modulus of the valve plane and annulus (neo-Hookean)"));
     s.add(number_setting("mech.fat_mu_kPa", 2.0, "kPa", 1e-3, 1e5,

@@ -60,6 +60,48 @@ std::string family_member(const std::string& id, const std::string& type) {
   return id;
 }
 
+// EP cells of the ventricles with a face on the LV or RV endocardium (three vertices shared with
+// the conductor's ventricular blood) whose vertices lie below `max_height` (fraction of the
+// ventricles' height above the apex): the fast endocardial layer.
+std::vector<char> fast_endocardial_cells(const data::HeartModel& model,
+                                         const std::vector<double>& height, double max_height) {
+  const TetMesh& c = model.conductor;
+  std::vector<char> on_blood(c.num_points(), 0);
+  for (int k = 0; k < c.num_cells(); ++k)
+    if (c.labels[k] == data::kLvBlood || c.labels[k] == data::kRvBlood)
+      for (int a = 0; a < 4; ++a) on_blood[c.cells(a, k)] = 1;
+  const TetMesh& ep = model.ep;
+  std::vector<char> fast(ep.num_cells(), 0);
+  for (int k = 0; k < ep.num_cells(); ++k) {
+    if (!data::is_ventricular(ep.labels[k])) continue;
+    int endo = 0;
+    bool low = true;
+    for (int a = 0; a < 4; ++a) {
+      const int i = ep.cells(a, k);
+      endo += on_blood[model.ep_to_conductor[i]];
+      low = low && height[i] <= max_height;
+    }
+    fast[k] = endo >= 3 && low;
+  }
+  return fast;
+}
+
+// The tissue's conductivity with the fast endocardial layer's cells isotropic at
+// sigma_along (cv_fast / cv_along)^2 (conduction velocity goes with the square root of the
+// conductivity); counts the layer's cells into `count`.
+CellTensor with_fast_endocardium(const CellTensor& tissue, const data::HeartModel& model,
+                                 const std::vector<double>& height, const Config& cfg,
+                                 const ep::CvCalibration& cv, int& count) {
+  const double ratio =
+      cfg.get_double("ep.fast_endocardial_cv_mm_per_s") / cfg.get_double("ep.cv_along_mm_per_s");
+  const Eigen::Matrix3d fast = cv.sigma_along_S_per_m * ratio * ratio * Eigen::Matrix3d::Identity();
+  auto layer = std::make_shared<const std::vector<char>>(
+      fast_endocardial_cells(model, height, cfg.get_double("ep.fast_endocardial_height")));
+  count = static_cast<int>(std::count(layer->begin(), layer->end(), 1));
+  if (count == 0) throw Error("beat: the fast endocardial layer holds no cell");
+  return [tissue, layer, fast](int c) { return (*layer)[c] ? fast : tissue(c); };
+}
+
 bool is_atrial(int chamber) {
   return chamber == data::kLaMyocardium || chamber == data::kRaMyocardium;
 }
@@ -135,11 +177,15 @@ WholeHeartEp::WholeHeartEp(const data::HeartModel& model, const Config& cfg,
     return ep::OrthotropicConductivity{c.sigma_along_S_per_m, c.sigma_across_S_per_m,
                                        c.sigma_across_S_per_m};
   };
-  const CellTensor sigma_m =
+  const double fast_cv = cfg.get_double("ep.fast_endocardial_cv_mm_per_s");
+  const CellTensor sigma_tissue =
       ep::fibre_conductivity(ep,
                              {{data::kLaMyocardium, orthotropic(atrial_cv_)},
                               {data::kRaMyocardium, orthotropic(atrial_cv_)}},
                              orthotropic(cv_));
+  const CellTensor sigma_m =
+      fast_cv > 0 ? with_fast_endocardium(sigma_tissue, model, height, cfg, cv_, fast_cells_)
+                  : sigma_tissue;
   ep::MonodomainSettings settings = monodomain_settings(cfg);
   settings.activation_threshold_mV = cfg.get_double("ep.activation_threshold_mV");
   solver_ = std::make_unique<ep::MonodomainSolver>(ep, sigma_m, regions, settings);
@@ -157,6 +203,7 @@ WholeHeartEp::WholeHeartEp(const data::HeartModel& model, const Config& cfg,
     s.count = static_cast<int>(cfg.get_int("beat.beats"));
     if (s.select(ep).empty()) throw Error("beat: a stimulus site holds no EP node");
     solver.add_stimulus(s);
+    sites_.push_back({c, radius, t0});
   };
   int sinus = -1;
   for (int i = 0; i < ep.num_points(); ++i)

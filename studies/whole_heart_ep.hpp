@@ -18,7 +18,8 @@ namespace beatfield {
 // edge and the time step (cached); and the activation protocol: sinus node at the superior right
 // atrium (the caval junction) at t = 0; after the AV delay, timed endocardial root sites after
 // Durrer et al. 1970 (LV septum, LV anterior and posterior paraseptal walls +5 ms, RV free wall +10
-// ms), repeated every beat.cycle_length_ms for beat.beats beats. With external_troponin the
+// ms), repeated every beat.cycle_length_ms for beat.beats beats, spread over the endocardium by
+// a fast endocardial layer when ep.fast_endocardial_cv_mm_per_s is set. With external_troponin the
 // ventricular cells leave their troponin buffer to a tension model (strong coupling).
 class WholeHeartEp {
 public:
@@ -33,6 +34,14 @@ public:
   int prepace_beats() const { return prepace_beats_; } // most beats any cell model needed
   // Cell models that did not reach their limit cycle within ep.prepace_max_beats.
   const std::vector<std::string>& unconverged_models() const { return unconverged_; }
+  struct StimulusSite {
+    Eigen::Vector3d centre_mm;
+    double radius_mm, start_ms; // first stimulus
+  };
+  // The sinus node, then the ventricular root sites.
+  const std::vector<StimulusSite>& stimulus_sites() const { return sites_; }
+  // Cells of the fast endocardial layer (ep.fast_endocardial_cv_mm_per_s; 0 without).
+  int fast_endocardial_cells() const { return fast_cells_; }
   // gKs factor at the apex per ventricular cell model.
   const std::vector<std::pair<std::string, double>>& apex_gks_factors() const { return apex_gks_; }
 
@@ -42,8 +51,9 @@ private:
   ep::CvCalibration cv_, atrial_cv_;
   std::vector<std::pair<std::string, double>> apex_gks_;
   std::vector<std::string> unconverged_;
+  std::vector<StimulusSite> sites_;
   bool cached_ = false;
-  int prepace_beats_ = 0;
+  int prepace_beats_ = 0, fast_cells_ = 0;
   double preparation_s_ = 0, dx_ = 0;
 };
 

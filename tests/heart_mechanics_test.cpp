@@ -6,6 +6,7 @@
 
 #include "test_helpers.hpp"
 
+#include <cmath>
 #include <gtest/gtest.h>
 #include <map>
 #include <set>
@@ -117,6 +118,29 @@ TEST(HeartMechanics, CoarseModelSolidHasClosedCavitiesAndInwardLoads) {
 // The tapered pericardial springs: each band's faces lie at their band's height between the
 // apex and the valve plane, with the scale falling linearly from the apex; no face is in two
 // bands; the ventricles' epicardium is covered and the atria's is not.
+TEST(HeartMechanics, MyocardiumTakesTheChosenPassiveLaw) {
+  // Fibre stretch 1.1 in the cell's own frame: Guccione et al. 1991 with the canine fit gives
+  // W = C/2 (exp(bf E_ff^2) - 1), E_ff = (1.1^2 - 1) / 2 = 0.105; Usyk with Gurev's parameters
+  // C/2 (exp(bff E_ff^2) - 1).
+  const Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d C = Eigen::Vector3d(1.21, 1, 1).asDiagonal();
+  const double e = 0.105;
+  for (const auto& [law, expected] :
+       {std::pair{"guccione", 0.876 / 2 * (std::exp(18.48 * e * e) - 1)},
+        std::pair{"usyk", 0.88 / 2 * (std::exp(8.0 * e * e) - 1)}}) {
+    HeartTissue tissue;
+    tissue.myocardium_law = law;
+    const HeartSolid h = heart_solid(test::coarse_model(), tissue);
+    for (int label :
+         {data::kLvMyocardium, data::kRvMyocardium, data::kLaMyocardium, data::kRaMyocardium})
+      EXPECT_NEAR(h.problem.materials.at(label).law->evaluate(C, R).energy_kPa, expected, 1e-12)
+          << law << ", label " << label;
+    // The passive tissue keeps its neo-Hookean law: W = mu/2 (tr C - 3) = 50/2 * 0.21.
+    EXPECT_NEAR(h.problem.materials.at(data::kValvePlane).law->evaluate(C, R).energy_kPa,
+                50.0 / 2 * 0.21, 1e-9);
+  }
+}
+
 TEST(HeartMechanics, PericardialBandsTaperFromApexToValvePlane) {
   const data::HeartModel& model = test::coarse_model();
   const HeartSolid h = heart_solid(model);

@@ -144,5 +144,49 @@ TEST(WholeHeartEp, OrdVentriclesAndCourtemancheAtriaActivateTheCoarseHeart) {
   EXPECT_GE(first_ventricular, 120 - 1e-9); // ventricles only after the AV delay
 }
 
+TEST(WholeHeartEp, FastEndocardialLayerSpreadsTheRootSitesFasterThanTheTissueConducts) {
+  const double av = 120, until = av + 45;
+  const Config cfg =
+      settings({"model.preset=coarse", std::string("model.cache_dir=") + BEATFIELD_TEST_CACHE,
+                "ep.model=ord-epi", "ep.dt_ms=0.05", "beat.av_delay_ms=120",
+                "ep.fast_endocardial_cv_mm_per_s=2000", "ep.fast_endocardial_height=0.9"});
+  const data::HeartModel model = cached_model(cfg, true);
+  WholeHeartEp heart(model, cfg);
+  EXPECT_GT(heart.fast_endocardial_cells(), 1000);
+  const auto& sites = heart.stimulus_sites();
+  ASSERT_EQ(sites.size(), 5u); // sinus node and four ventricular root sites
+  heart.solver().advance_to(until);
+  // Endocardial nodes of the LV wall and the RV free wall (transmural 0) inside the layer and
+  // clear of the stimulated spheres: the front cannot have reached a node sooner than its
+  // straight distance from the nearest sphere at the front's speed, so that distance over the
+  // delay (the smallest over the root sites) bounds the speed from below.
+  const std::vector<double> h = ventricular_height_fraction(model);
+  const auto& t = model.ep.point_data.at("transmural");
+  const auto& chamber = model.ep.point_data.at("chamber");
+  std::vector<double> speed;
+  int endocardial = 0;
+  for (int i = 0; i < model.ep.num_points(); ++i) {
+    if (!data::is_ventricular(static_cast<int>(chamber(0, i))) || t(0, i) > 1e-9 || h[i] > 0.85)
+      continue;
+    double clear = 1e300, v = 1e300;
+    const double a = heart.solver().activation_ms()[i];
+    for (size_t k = 1; k < sites.size(); ++k) {
+      const double d = (model.ep.points.col(i) - sites[k].centre_mm).norm() - sites[k].radius_mm;
+      clear = std::min(clear, d);
+      if (a > sites[k].start_ms) v = std::min(v, d / (a - sites[k].start_ms) * 1000);
+    }
+    if (clear < 10) continue;
+    ++endocardial;
+    if (!std::isnan(a)) speed.push_back(v);
+  }
+  ASSERT_GT(endocardial, 1000);
+  // Without the layer the front along the fibres runs at ep.cv_along_mm_per_s (800 mm/s): the
+  // apex then activates about 75 ms after the first root site.
+  EXPECT_GT(speed.size(), 0.95 * endocardial)
+      << "endocardial nodes activated by " << until << " ms";
+  std::nth_element(speed.begin(), speed.begin() + speed.size() / 2, speed.end());
+  EXPECT_GT(speed[speed.size() / 2], 1200) << "mm/s, median lower bound of the front's speed";
+}
+
 } // namespace
 } // namespace beatfield
