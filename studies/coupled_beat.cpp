@@ -169,6 +169,7 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
 
   HeartTissue tissue;
   tissue.myocardium_law = cfg.get_string("mech.myocardium_law");
+  tissue.myocardium_stiffness_scale = cfg.get_double("mech.myocardium_stiffness_scale");
   tissue.valve_mu_kPa = cfg.get_double("mech.valve_mu_kPa");
   tissue.fat_mu_kPa = cfg.get_double("mech.fat_mu_kPa");
   tissue.active_sheet_fraction = cfg.get_double("mech.active_sheet_fraction");

@@ -93,8 +93,12 @@ HeartSolid heart_solid(const data::HeartModel& model, const HeartTissue& tissue)
   std::vector<int> new_of_old(full.num_points(), -1);
   for (size_t i = 0; i < h.model_node.size(); ++i) new_of_old[h.model_node[i]] = int(i);
 
+  std::map<std::string, double> passive = default_law_parameters(tissue.myocardium_law);
+  for (auto& [name, value] : passive)
+    if (name.size() > 4 && name.compare(name.size() - 4, 4, "_kPa") == 0)
+      value *= tissue.myocardium_stiffness_scale;
   const auto myocardium = std::shared_ptr<const HyperelasticLaw>(
-      make_law(tissue.myocardium_law, {}, "heart myocardium"));
+      make_law(tissue.myocardium_law, passive, "heart myocardium"));
   auto neo = [](double mu) {
     return std::shared_ptr<const HyperelasticLaw>(
         make_law("neo-hookean", {{"mu_kPa", mu}}, "heart passive tissue"));

@@ -12,9 +12,10 @@ namespace beatfield {
 // Shear moduli of the heart's passive tissue (neo-Hookean) and the myocardium's cross-fibre
 // active stress (fractions of the fibre tension, RegionMaterial).
 struct HeartTissue {
-  std::string myocardium_law = "usyk"; // a make_law name with its default parameters
-  double valve_mu_kPa = 50;            // valve plane and annulus
-  double fat_mu_kPa = 2;               // epicardial fat
+  std::string myocardium_law = "usyk";   // a make_law name with its default parameters
+  double myocardium_stiffness_scale = 1; // multiplies the law's stress parameters (*_kPa)
+  double valve_mu_kPa = 50;              // valve plane and annulus
+  double fat_mu_kPa = 2;                 // epicardial fat
   double active_sheet_fraction = 0, active_normal_fraction = 0;
 };
 

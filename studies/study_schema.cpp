@@ -230,6 +230,10 @@ const Schema& study_schema() {
                          "passive law of the myocardium with its published parameters: Usyk et "
                          "al. 2000 with Gurev et al. 2015's (the reference study's), Guccione et "
                          "al. 1991 (canine, transversely isotropic) or Holzapfel & Ogden 2009"));
+    s.add(number_setting("mech.myocardium_stiffness_scale", 1.0, "", 1e-3, 1e3,
+                         "factor on the myocardium's passive stress parameters (C of Usyk and "
+                         "Guccione, the a's of Holzapfel-Ogden): softer tissue unloads to a "
+                         "smaller reference that the diastatic pressures stretch further"));
     s.add(number_setting("mech.valve_mu_kPa", 50.0, "kPa", 1e-3, 1e5,
                          "shear modulus of the valve plane and annulus (neo-Hookean)"));
     s.add(number_setting("mech.fat_mu_kPa", 2.0, "kPa", 1e-3, 1e5,

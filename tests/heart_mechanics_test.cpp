@@ -118,7 +118,7 @@ TEST(HeartMechanics, CoarseModelSolidHasClosedCavitiesAndInwardLoads) {
 // The tapered pericardial springs: each band's faces lie at their band's height between the
 // apex and the valve plane, with the scale falling linearly from the apex; no face is in two
 // bands; the ventricles' epicardium is covered and the atria's is not.
-TEST(HeartMechanics, MyocardiumTakesTheChosenPassiveLaw) {
+TEST(HeartMechanics, MyocardiumTakesTheChosenPassiveLawAndStiffnessScale) {
   // Fibre stretch 1.1 in the cell's own frame: Guccione et al. 1991 with the canine fit gives
   // W = C/2 (exp(bf E_ff^2) - 1), E_ff = (1.1^2 - 1) / 2 = 0.105; Usyk with Gurev's parameters
   // C/2 (exp(bff E_ff^2) - 1).
@@ -137,6 +137,14 @@ TEST(HeartMechanics, MyocardiumTakesTheChosenPassiveLaw) {
           << law << ", label " << label;
     // The passive tissue keeps its neo-Hookean law: W = mu/2 (tr C - 3) = 50/2 * 0.21.
     EXPECT_NEAR(h.problem.materials.at(data::kValvePlane).law->evaluate(C, R).energy_kPa,
+                50.0 / 2 * 0.21, 1e-9);
+    // The stiffness scale multiplies the energy (every term carries C) and leaves the valves.
+    tissue.myocardium_stiffness_scale = 0.3;
+    const HeartSolid soft = heart_solid(test::coarse_model(), tissue);
+    EXPECT_NEAR(soft.problem.materials.at(data::kLvMyocardium).law->evaluate(C, R).energy_kPa,
+                0.3 * expected, 1e-12)
+        << law;
+    EXPECT_NEAR(soft.problem.materials.at(data::kValvePlane).law->evaluate(C, R).energy_kPa,
                 50.0 / 2 * 0.21, 1e-9);
   }
 }
