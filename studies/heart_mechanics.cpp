@@ -95,8 +95,7 @@ HeartSolid heart_solid(const data::HeartModel& model, const HeartTissue& tissue)
 
   std::map<std::string, double> passive = default_law_parameters(tissue.myocardium_law);
   for (auto& [name, value] : passive)
-    if (name.size() > 4 && name.compare(name.size() - 4, 4, "_kPa") == 0)
-      value *= tissue.myocardium_stiffness_scale;
+    if (name.ends_with("_kPa")) value *= tissue.myocardium_stiffness_scale;
   const auto myocardium = std::shared_ptr<const HyperelasticLaw>(
       make_law(tissue.myocardium_law, passive, "heart myocardium"));
   auto neo = [](double mu) {

@@ -91,9 +91,8 @@ std::vector<char> fast_endocardial_cells(const data::HeartModel& model,
 // conductivity); counts the layer's cells into `count`.
 CellTensor with_fast_endocardium(const CellTensor& tissue, const data::HeartModel& model,
                                  const std::vector<double>& height, const Config& cfg,
-                                 const ep::CvCalibration& cv, int& count) {
-  const double ratio =
-      cfg.get_double("ep.fast_endocardial_cv_mm_per_s") / cfg.get_double("ep.cv_along_mm_per_s");
+                                 double fast_cv, const ep::CvCalibration& cv, int& count) {
+  const double ratio = fast_cv / cfg.get_double("ep.cv_along_mm_per_s");
   const Eigen::Matrix3d fast = cv.sigma_along_S_per_m * ratio * ratio * Eigen::Matrix3d::Identity();
   auto layer = std::make_shared<const std::vector<char>>(
       fast_endocardial_cells(model, height, cfg.get_double("ep.fast_endocardial_height")));
@@ -183,9 +182,9 @@ WholeHeartEp::WholeHeartEp(const data::HeartModel& model, const Config& cfg,
                              {{data::kLaMyocardium, orthotropic(atrial_cv_)},
                               {data::kRaMyocardium, orthotropic(atrial_cv_)}},
                              orthotropic(cv_));
-  const CellTensor sigma_m =
-      fast_cv > 0 ? with_fast_endocardium(sigma_tissue, model, height, cfg, cv_, fast_cells_)
-                  : sigma_tissue;
+  const CellTensor sigma_m = fast_cv > 0 ? with_fast_endocardium(sigma_tissue, model, height, cfg,
+                                                                 fast_cv, cv_, fast_cells_)
+                                         : sigma_tissue;
   ep::MonodomainSettings settings = monodomain_settings(cfg);
   settings.activation_threshold_mV = cfg.get_double("ep.activation_threshold_mV");
   solver_ = std::make_unique<ep::MonodomainSolver>(ep, sigma_m, regions, settings);

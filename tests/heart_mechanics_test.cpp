@@ -115,9 +115,6 @@ TEST(HeartMechanics, CoarseModelSolidHasClosedCavitiesAndInwardLoads) {
   EXPECT_EQ(solver.num_dofs(), 4 * h.problem.mesh.num_points());
 }
 
-// The tapered pericardial springs: each band's faces lie at their band's height between the
-// apex and the valve plane, with the scale falling linearly from the apex; no face is in two
-// bands; the ventricles' epicardium is covered and the atria's is not.
 TEST(HeartMechanics, MyocardiumTakesTheChosenPassiveLawAndStiffnessScale) {
   // Fibre stretch 1.1 in the cell's own frame: Guccione et al. 1991 with the canine fit gives
   // W = C/2 (exp(bf E_ff^2) - 1), E_ff = (1.1^2 - 1) / 2 = 0.105; Usyk with Gurev's parameters
@@ -149,6 +146,9 @@ TEST(HeartMechanics, MyocardiumTakesTheChosenPassiveLawAndStiffnessScale) {
   }
 }
 
+// The tapered pericardial springs: each band's faces lie at their band's height between the
+// apex and the valve plane, with the scale falling linearly from the apex; no face is in two
+// bands; the ventricles' epicardium is covered and the atria's is not.
 TEST(HeartMechanics, PericardialBandsTaperFromApexToValvePlane) {
   const data::HeartModel& model = test::coarse_model();
   const HeartSolid h = heart_solid(model);
