@@ -153,6 +153,8 @@ HemodynamicSample CavityCirculationCoupling::sample() const {
   for (int c = 0; c < 4; ++c) s.volume_mL[c] = y_[c], s.pressure_mmHg[c] = p[c];
   s.aortic_mmHg = y_[ClosedLoopCirculation::PSysAr];
   s.pulmonary_artery_mmHg = y_[ClosedLoopCirculation::PPulAr];
+  s.systemic_venous_mmHg = y_[ClosedLoopCirculation::PSysVen];
+  s.pulmonary_venous_mmHg = y_[ClosedLoopCirculation::PPulVen];
   s.flows = loop_.valve_flows(y_.data(), p);
   s.atria_active = loop_.params().la.activation(t_, loop_.params().period_ms) > 0;
   return s;

@@ -33,7 +33,7 @@ double ElastanceChamber::pressure_mmHg(double volume, double t, double period) c
 ClosedLoopCirculation::ClosedLoopCirculation(CirculationParams p) : p_(p) {}
 
 std::vector<double> ClosedLoopCirculation::initial_state() const {
-  return {65, 120, 65, 145, 80, 23, 35, 24, 0, 0, 0, 0};
+  return {65, 120, 65, 145, 80, p_.initial_sys_ven_mmHg, 35, 24, 0, 0, 0, 0};
 }
 
 ClosedLoopCirculation::ValveFlows ClosedLoopCirculation::valve_flows(const double* y,

@@ -23,7 +23,12 @@ struct Compartment {
 };
 
 // Parameters of Regazzoni et al. 2022 (their Table 3, the values of the authors' public
-// circulation_closed_loop code).
+// circulation_closed_loop code), tuned where docs/mechanics.md says: the pulmonary arteries and
+// veins, the RV's active elastance, and the systemic veins' resistance (0.26 -> 0.03, the
+// arteries' 0.9 -> 1.05 keeping the total) so that the veins sit a few mmHg above the atria,
+// as central veins do, instead of 20 mmHg: the finite-element atria are far stiffer than the 0D
+// ones and cannot take the 0D venous return, and from veins at the atrial pressure the 0.26 mmHg
+// s/mL starved the coupled beat's right heart.
 struct CirculationParams {
   double period_ms = 850;
   ElastanceChamber la{0.07, 0.09, 4, 0.80, 0.17, 0.17}, lv{2.75, 0.08, 5, 0.0, 0.34, 0.17},
@@ -33,8 +38,11 @@ struct CirculationParams {
   // Regazzoni et al.'s 0.005 mmHg, which switches an AV valve within the 1e-4 mmHg that a coupled
   // FE step resolves and makes its Newton chatter at diastasis (pressures equal across the valve).
   double valve_transition_mmHg = 0.1;
-  Compartment sys_ar{0.9, 1.2, 5e-3}, sys_ven{0.26, 60, 5e-4}, pul_ar{0.05, 4, 5e-4},
+  Compartment sys_ar{1.05, 1.2, 5e-3}, sys_ven{0.03, 60, 5e-4}, pul_ar{0.05, 4, 5e-4},
       pul_ven{0.03, 16, 5e-4};
+  // Systemic venous pressure of the initial state (theirs 30): with the rest of that state it
+  // sets the total blood volume (1,255 mL at 4 mmHg).
+  double initial_sys_ven_mmHg = 4;
 };
 
 // Closed-loop lumped circulation: four chambers, systemic and pulmonary arteries and veins as
@@ -66,7 +74,8 @@ public:
 
   explicit ClosedLoopCirculation(CirculationParams p = {});
   const CirculationParams& params() const { return p_; }
-  // Regazzoni et al.'s initial state (volumes 65, 120, 65, 145 mL; pressures 80, 30, 35, 24).
+  // Regazzoni et al.'s initial state (volumes 65, 120, 65, 145 mL; pressures 80, 30, 35, 24),
+  // the systemic venous pressure from the parameters.
   std::vector<double> initial_state() const;
   // dy/dt for given chamber pressures; the chamber volumes change by inflow minus outflow.
   void rhs(const double* y, const Pressures& chambers, double* dydt) const;

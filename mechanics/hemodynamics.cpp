@@ -73,12 +73,16 @@ BeatMetrics beat_metrics(const std::vector<HemodynamicSample>& beat) {
   return m;
 }
 
+int beat_index(double t_ms, double cycle_ms) {
+  return static_cast<int>(std::max(0.0, std::ceil(t_ms / cycle_ms - 1e-9) - 1));
+}
+
 std::vector<std::vector<HemodynamicSample>>
 split_into_beats(const std::vector<HemodynamicSample>& samples, double cycle_ms) {
   if (!(cycle_ms > 0)) throw Error("haemodynamics: the cycle length must be positive");
   std::vector<std::vector<HemodynamicSample>> beats;
   for (const HemodynamicSample& s : samples) {
-    const auto k = static_cast<size_t>(std::max(0.0, std::ceil(s.t_ms / cycle_ms - 1e-9) - 1));
+    const auto k = static_cast<size_t>(beat_index(s.t_ms, cycle_ms));
     if (beats.size() <= k) beats.resize(k + 1);
     beats[k].push_back(s);
   }
@@ -126,6 +130,7 @@ ElastanceLoopRun run_elastance_loop(const ClosedLoopCirculation& loop, int max_b
     const C::Pressures p = loop.elastance_pressures(y, t);
     for (int c = 0; c < 4; ++c) s.volume_mL[c] = y[c], s.pressure_mmHg[c] = p[c];
     s.aortic_mmHg = y[C::PSysAr], s.pulmonary_artery_mmHg = y[C::PPulAr];
+    s.systemic_venous_mmHg = y[C::PSysVen], s.pulmonary_venous_mmHg = y[C::PPulVen];
     s.flows = loop.valve_flows(y, p);
     s.atria_active = loop.params().la.activation(t, period) > 0;
     run.samples.push_back(s);

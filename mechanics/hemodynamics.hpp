@@ -13,6 +13,7 @@ struct HemodynamicSample {
   double t_ms = 0;
   std::array<double, 4> volume_mL{}, pressure_mmHg{}; // LA, LV, RA, RV
   double aortic_mmHg = 0, pulmonary_artery_mmHg = 0;
+  double systemic_venous_mmHg = 0, pulmonary_venous_mmHg = 0;
   ClosedLoopCirculation::ValveFlows flows{};
   bool atria_active = false; // atrial contraction under way
 };
@@ -45,6 +46,8 @@ BeatMetrics beat_metrics(const std::vector<HemodynamicSample>& beat);
 // beat no sample falls in is empty.
 std::vector<std::vector<HemodynamicSample>>
 split_into_beats(const std::vector<HemodynamicSample>& samples, double cycle_ms);
+// The beat a sample at t_ms falls in, as split_into_beats counts.
+int beat_index(double t_ms, double cycle_ms);
 
 // Largest change from one beat to the next: of the ventricles' EDV and ESV (mL), and of the
 // arterial systolic and diastolic and the ventricular peak pressures (mmHg).

@@ -20,6 +20,10 @@ void BeatRecord::save(io::StateArrays& out) const {
                              s.flows.tricuspid, s.flows.pulmonary, s.atria_active ? 1.0 : 0.0});
   }
   out.put("record.samples", std::move(flat));
+  std::vector<double> venous; // a key of its own: checkpoints written before it still load
+  for (const mechanics::HemodynamicSample& s : samples)
+    venous.insert(venous.end(), {s.systemic_venous_mmHg, s.pulmonary_venous_mmHg});
+  out.put("record.venous_mmHg", std::move(venous));
   out.put("record.motion",
           std::vector<double>{esv_mL, twist_apex_deg, twist_base_deg, avpd_lv_mm, avpd_rv_mm,
                               avpd_septum_mm, double(newton_iterations), double(cuts),
@@ -37,6 +41,12 @@ void BeatRecord::load(const io::StateArrays& in) {
     s.aortic_mmHg = v[9], s.pulmonary_artery_mmHg = v[10];
     s.flows = {v[11], v[12], v[13], v[14]};
     s.atria_active = v[15] != 0;
+  }
+  if (in.contains("record.venous_mmHg")) {
+    const std::vector<double>& venous = in.get("record.venous_mmHg", 2 * long(samples.size()));
+    for (size_t k = 0; k < samples.size(); ++k)
+      samples[k].systemic_venous_mmHg = venous[2 * k],
+      samples[k].pulmonary_venous_mmHg = venous[2 * k + 1];
   }
   const std::vector<double>& m = in.get("record.motion");
   if (m.size() != 8 && m.size() != 9)

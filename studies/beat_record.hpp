@@ -8,7 +8,8 @@ namespace beatfield {
 
 // What the coupled beat's metrics accumulate over its steps: the haemodynamic samples, the
 // largest AV-plane descents (mm), the twist (deg) and the apex's shift toward the base (mm) at the
-// smallest LV volume, and the solver's counts. Saved with a checkpoint so that a restarted beat
+// smallest LV volume (of the beat under way: reset_motion at each new cycle), and the solver's
+// counts. Saved with a checkpoint so that a restarted beat
 // reports the whole beat.
 struct BeatRecord {
   std::vector<mechanics::HemodynamicSample> samples;
@@ -16,6 +17,10 @@ struct BeatRecord {
   double avpd_lv_mm = 0, avpd_rv_mm = 0, avpd_septum_mm = 0;
   int newton_iterations = 0, cuts = 0;
 
+  void reset_motion() {
+    esv_mL = 1e300, twist_apex_deg = twist_base_deg = apex_shift_mm = 0;
+    avpd_lv_mm = avpd_rv_mm = avpd_septum_mm = 0;
+  }
   void save(io::StateArrays& out) const;
   void load(const io::StateArrays& in);
 };

@@ -8,6 +8,7 @@
 #include "ecg/leads.hpp"
 #include "studies/beat_outputs.hpp"
 #include "studies/beat_record.hpp"
+#include "studies/circulation_settings.hpp"
 #include "studies/conductor_motion.hpp"
 #include "studies/electromechanics.hpp"
 #include "studies/heart_inflation.hpp"
@@ -307,9 +308,7 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   // on it keeps the clearance (or the gap the inflation left, if smaller).
   if (pericardium == "robin-contact") solid.add_contact(sac, x_start);
 
-  mechanics::CirculationParams params;
-  params.period_ms = cfg.get_double("beat.cycle_length_ms");
-  const mechanics::ClosedLoopCirculation loop(params);
+  const mechanics::ClosedLoopCirculation loop(circulation_params(cfg));
   mechanics::CavityCirculationCoupling coupling(solid, h.chambers, loop, 0,
                                                 beat_start_circulation(loop));
   // Located in the imaged geometry, where the EP mesh lies; the tension's fibre stretch from the
@@ -343,11 +342,15 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     return s;
   };
   BeatRecord record;
+  // The heart at the start of the cycle under way: the AV-plane descent, twist and apex shift of
+  // each beat are measured from it (the inflated heart in the first).
+  Eigen::Matrix3Xd cycle_start = x_start;
   auto beat_state = [&] {
     io::StateArrays state;
     beat.save_state(state);
     record.save(state);
     state.put("beat.diastatic_points_mm", Eigen::VectorXd(x_start.reshaped()));
+    state.put("beat.cycle_start_points_mm", Eigen::VectorXd(cycle_start.reshaped()));
     state.put("beat.reference_points_mm", Eigen::VectorXd(h.problem.mesh.points.reshaped()));
     for (const auto& [name, value] : reload_metrics) state.put(kReloadMetric + name, value);
     return state;
@@ -355,6 +358,8 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   if (saved) {
     beat.load_state(*saved);
     record.load(*saved);
+    if (saved->contains("beat.cycle_start_points_mm")) // not in checkpoints of before
+      cycle_start = saved->vector("beat.cycle_start_points_mm", 3 * n_solid).reshaped(3, n_solid);
     say(reloaded_from_cache
             ? "inflated state from " + reload_cache.file().string()
             : "restarted from " + restart_from + " at " + std::to_string(beat.time_ms()) + " ms");
@@ -426,22 +431,30 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     samples.push_back(sample());
     const double t = beat.time_ms();
     const Eigen::Matrix3Xd x = solid.current_points();
-    record.avpd_lv_mm = std::max(record.avpd_lv_mm, motion.descent(motion.lv(), x_start, x));
-    record.avpd_rv_mm = std::max(record.avpd_rv_mm, motion.descent(motion.rv(), x_start, x));
-    record.avpd_septum_mm =
-        std::max(record.avpd_septum_mm, motion.descent(motion.septum(), x_start, x));
+    const Eigen::Matrix3Xd& x0 = cycle_start;
+    record.avpd_lv_mm = std::max(record.avpd_lv_mm, motion.descent(motion.lv(), x0, x));
+    record.avpd_rv_mm = std::max(record.avpd_rv_mm, motion.descent(motion.rv(), x0, x));
+    record.avpd_septum_mm = std::max(record.avpd_septum_mm, motion.descent(motion.septum(), x0, x));
     if (samples.back().volume_mL[mechanics::ClosedLoopCirculation::LV] < record.esv_mL) {
       record.esv_mL = samples.back().volume_mL[mechanics::ClosedLoopCirculation::LV];
-      record.twist_apex_deg = motion.rotation_deg(motion.apical(), x_start, x);
-      record.twist_base_deg = motion.rotation_deg(motion.basal(), x_start, x);
-      record.apex_shift_mm = -motion.descent(motion.apical(), x_start, x);
+      record.twist_apex_deg = motion.rotation_deg(motion.apical(), x0, x);
+      record.twist_base_deg = motion.rotation_deg(motion.basal(), x0, x);
+      record.apex_shift_mm = -motion.descent(motion.apical(), x0, x);
+    }
+    // The next sample starts a beat: its motion is measured from here, so that the metrics are
+    // the last beat's, as the haemodynamic ones are.
+    const double period = loop.params().period_ms;
+    if (k + 1 < steps &&
+        mechanics::beat_index(t + settings.dt_ms, period) != mechanics::beat_index(t, period)) {
+      cycle_start = x;
+      record.reset_motion();
     }
     auto due = [&](double every) {
       return std::fmod(t + 1e-6, every) < settings.dt_ms - 1e-9 || k + 1 == steps;
     };
     write_frames(t, x, due(heart_every), due(vm_every));
     // The traces, figures and metrics so far, so that an interrupted beat keeps them.
-    if (due(heart_every)) report_beats(run, samples, params.period_ms);
+    if (due(heart_every)) report_beats(run, samples, loop.params().period_ms);
     if (checkpoint_every > 0 && due(checkpoint_every)) write_checkpoint();
     if (due(ecg_every)) {
       try {
@@ -479,7 +492,7 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   run.add_stage_time("circulation", cost.circulation_s);
   cost.simulated_ms = beat.time_ms();
   cost.newton_iterations = record.newton_iterations;
-  report_beats(run, samples, params.period_ms);
+  report_beats(run, samples, loop.params().period_ms);
   if (torso) torso->finish(cfg, run);
   // Where the solid is most compressed: a collapsing element is a first suspect of a stall.
   const SolidSolver::JacobianMinimum lowest_J = solid.min_jacobian();

@@ -14,16 +14,18 @@ void report_hemodynamics(RunFolder& run, const std::vector<HemodynamicSample>& a
   const std::vector<CardiacPhase> phases = mechanics::cardiac_phases(all);
   std::ofstream csv(run.file("circulation.csv"));
   csv << "t_ms,v_la_ml,v_lv_ml,v_ra_ml,v_rv_ml,p_la_mmhg,p_lv_mmhg,p_ra_mmhg,p_rv_mmhg,"
-         "p_aorta_mmhg,p_pa_mmhg,q_mitral_ml_per_s,q_aortic_ml_per_s,q_tricuspid_ml_per_s,"
+         "p_aorta_mmhg,p_pa_mmhg,p_sysven_mmhg,p_pulven_mmhg,q_mitral_ml_per_s,q_aortic_ml_per_s,"
+         "q_tricuspid_ml_per_s,"
          "q_pulmonary_ml_per_s,phase\n";
   for (size_t k = 0; k < all.size(); ++k) {
     const HemodynamicSample& s = all[k];
     csv << s.t_ms;
     for (double v : s.volume_mL) csv << ',' << v;
     for (double p : s.pressure_mmHg) csv << ',' << p;
-    csv << ',' << s.aortic_mmHg << ',' << s.pulmonary_artery_mmHg << ',' << 1e3 * s.flows.mitral
-        << ',' << 1e3 * s.flows.aortic << ',' << 1e3 * s.flows.tricuspid << ','
-        << 1e3 * s.flows.pulmonary << ',' << mechanics::phase_name(phases[k]) << '\n';
+    csv << ',' << s.aortic_mmHg << ',' << s.pulmonary_artery_mmHg << ',' << s.systemic_venous_mmHg
+        << ',' << s.pulmonary_venous_mmHg << ',' << 1e3 * s.flows.mitral << ','
+        << 1e3 * s.flows.aortic << ',' << 1e3 * s.flows.tricuspid << ',' << 1e3 * s.flows.pulmonary
+        << ',' << mechanics::phase_name(phases[k]) << '\n';
   }
 
   const mechanics::BeatMetrics m = mechanics::beat_metrics(beat);

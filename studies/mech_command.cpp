@@ -6,12 +6,14 @@
 #include "mechanics/hemodynamics.hpp"
 #include "mechanics/land_benchmark.hpp"
 #include "mechanics/solid_solver.hpp"
+#include "studies/circulation_settings.hpp"
 #include "studies/command_options.hpp"
 #include "studies/commands.hpp"
 #include "studies/hemodynamics_report.hpp"
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 namespace beatfield {
 
@@ -116,13 +118,14 @@ void register_mech_command(CLI::App& app) {
 
   struct CircArgs {
     CommandOptions opts;
-    double cl_ms = 850, tolerance = 1e-3;
+    std::optional<double> cl_ms;
+    double tolerance = 1e-3;
     int max_beats = 50;
   };
   auto c = std::make_shared<CircArgs>();
   CLI::App* circ = mech->add_subcommand(
       "circulation", "closed-loop lumped circulation with time-varying-elastance chambers (0D)");
-  circ->add_option("--cl", c->cl_ms, "heart period in ms")->capture_default_str();
+  circ->add_option("--cl", c->cl_ms, "heart period in ms (default: beat.cycle_length_ms)");
   circ->add_option("--max-beats", c->max_beats, "give up after this many beats")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -130,15 +133,17 @@ void register_mech_command(CLI::App& app) {
                    "periodic when volumes and pressures change by less than this (relative) "
                    "from one beat to the next")
       ->capture_default_str();
-  c->opts.add_to(*circ, false);
+  c->opts.add_to(*circ);
   circ->callback([c] {
+    const Config cfg = c->opts.resolve();
     RunFolder run("mech-circulation", c->opts.out, command_line());
-    mechanics::CirculationParams params;
-    params.period_ms = c->cl_ms;
+    run.set_config(cfg);
+    mechanics::CirculationParams params = circulation_params(cfg);
+    if (c->cl_ms) params.period_ms = *c->cl_ms;
     const mechanics::ClosedLoopCirculation loop(params);
     const mechanics::ElastanceLoopRun r =
         mechanics::run_elastance_loop(loop, c->max_beats, c->tolerance);
-    const auto per_beat = static_cast<std::ptrdiff_t>(std::lround(c->cl_ms));
+    const auto per_beat = static_cast<std::ptrdiff_t>(std::lround(params.period_ms));
     const std::vector<mechanics::HemodynamicSample> last(r.samples.end() - per_beat,
                                                          r.samples.end());
     report_hemodynamics(run, r.samples, last);
@@ -150,9 +155,9 @@ void register_mech_command(CLI::App& app) {
     const mechanics::BeatMetrics m = mechanics::beat_metrics(last);
     std::printf("0D circulation at %g ms: %s after %d beats; aorta %.0f/%.0f, PA %.0f/%.0f mmHg, "
                 "LVEF %.2f, RVEF %.2f; blood volume %.1f mL (drift %.2g mL)\n",
-                c->cl_ms, r.converged ? "periodic" : "NOT periodic", r.beats, m.aortic_sys_mmhg,
-                m.aortic_dia_mmhg, m.pa_sys_mmhg, m.pa_dia_mmhg, m.lv_ef, m.rv_ef,
-                r.blood_volume_mL, r.blood_volume_drift_mL);
+                params.period_ms, r.converged ? "periodic" : "NOT periodic", r.beats,
+                m.aortic_sys_mmhg, m.aortic_dia_mmhg, m.pa_sys_mmhg, m.pa_dia_mmhg, m.lv_ef,
+                m.rv_ef, r.blood_volume_mL, r.blood_volume_drift_mL);
     std::printf("run folder: %s\n", run.path().string().c_str());
   });
 }

@@ -2,6 +2,7 @@
 
 #include "ep/ionic_model.hpp"
 #include "ep/tension_model.hpp"
+#include "studies/circulation_settings.hpp"
 
 namespace beatfield {
 
@@ -107,6 +108,7 @@ const Schema& study_schema() {
                          "sinus-node stimulus to the first ventricular root site"));
     s.add(number_setting("beat.stimulus_uA_per_cm3", 100000.0, "uA/cm^3", 0, 1e8,
                          "strength of the sinus-node and root-site stimuli (2 ms)"));
+    add_circulation_settings(s);
     s.add(number_setting("mech.dt_ms", 1.0, "ms", 0.01, 50,
                          "electromechanical coupling step: one mechanics step, EP sub-steps "
                          "inside"));

@@ -7,6 +7,7 @@
 #include "ecg/signal_filters.hpp"
 #include "test_helpers.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -420,6 +421,53 @@ TEST(MechCirculation, ZeroDLoopWritesTracesFiguresAndMetrics) {
   const std::string csv = beatfield::test::read_text(out / "circulation.csv");
   EXPECT_EQ(csv.rfind("t_ms,v_la_ml,v_lv_ml", 0), 0u);
   EXPECT_NE(csv.find(",ejection\n"), std::string::npos);
+}
+
+// The [circulation] settings reach the loop: over a periodic beat the inertance's pressure
+// averages out, so the mean drop across the systemic veins is their resistance times the mean
+// flow, the stroke volume over the period (Ohm's law for the mean of an RLC compartment).
+TEST(MechCirculation, CirculationSettingsSetTheVenousResistance) {
+  const auto dir = beatfield::test::temp_dir("mech-circ");
+  for (const double r : {0.26, 0.03}) { // mmHg s/mL: Regazzoni et al.'s, and a tenth of it
+    const auto out = dir / ("r" + std::to_string(r));
+    ASSERT_EQ(run("mech circulation --quiet --set circulation.sys_ven_resistance_mmHg_s_per_mL=" +
+                      std::to_string(r) + " --set circulation.sys_ven_initial_mmHg=" +
+                      (r > 0.1 ? "23" : "4") + " --out " + out.string(),
+                  dir / "log.txt"),
+              0)
+        << beatfield::test::read_text(dir / "log.txt");
+    const auto m = json_of(out / "metrics.json");
+    ASSERT_TRUE(m["converged"].get<bool>());
+    std::ifstream csv(out / "circulation.csv");
+    std::string line, cell;
+    std::getline(csv, line);
+    std::vector<std::string> header;
+    for (std::istringstream h(line); std::getline(h, cell, ',');) header.push_back(cell);
+    auto column = [&](const std::string& name) {
+      const auto it = std::find(header.begin(), header.end(), name);
+      EXPECT_NE(it, header.end()) << name;
+      return it - header.begin();
+    };
+    const auto t = column("t_ms"), ven = column("p_sysven_mmhg"), ra = column("p_ra_mmhg");
+    std::vector<std::vector<double>> rows;
+    while (std::getline(csv, line)) {
+      std::vector<double> v;
+      for (std::istringstream r(line); std::getline(r, cell, ',');)
+        v.push_back(std::strtod(cell.c_str(), nullptr));
+      rows.push_back(v);
+    }
+    // The last beat: 850 samples at 1 ms.
+    ASSERT_GE(rows.size(), 850u);
+    double drop = 0;
+    for (size_t k = rows.size() - 850; k < rows.size(); ++k) drop += rows[k][ven] - rows[k][ra];
+    drop /= 850;
+    EXPECT_NEAR(rows.back()[t] - rows[rows.size() - 850][t], 849, 1e-9);
+    const double flow_mL_per_s =
+        (m["lv_edv_ml"].get<double>() - m["lv_esv_ml"].get<double>()) / 0.85;
+    // 1%: the beat is periodic to 1e-3 and the mean is a rectangle rule over 1 ms samples (the
+    // two agree to 1e-4 here).
+    EXPECT_NEAR(drop, r * flow_mL_per_s, 0.01 * r * flow_mL_per_s) << r;
+  }
 }
 
 TEST(Cli, PaceWithStrongTroponinCouplingWritesTheCoupledTwitch) {

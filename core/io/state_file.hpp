@@ -20,6 +20,7 @@ public:
   const std::vector<double>& get(const std::string& key, long size = -1) const;
   Eigen::VectorXd vector(const std::string& key, long size = -1) const;
   double scalar(const std::string& key) const { return get(key, 1)[0]; }
+  bool contains(const std::string& key) const { return arrays_.count(key) > 0; }
   std::vector<std::string> keys() const; // in order
 
   // Written to file.part and renamed, so a run killed while writing keeps the previous file.
