@@ -199,11 +199,17 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   if (cfg.get_string("mech.vessel_tether") == "springs") {
     // The vessels' own compliance instead of a rigid ring: a held ring concentrates the atria's
     // strain in the cells next to it.
-    RobinCondition tether;
-    tether.surface = {h.vessel_joins, "vessel joins"};
-    tether.normal_stiffness_kPa_per_mm = tether.tangential_stiffness_kPa_per_mm =
-        cfg.get_double("mech.vessel_spring_kPa_per_mm");
-    h.problem.robin.push_back(tether);
+    for (const bool arterial : {false, true}) {
+      std::vector<Eigen::Index> which;
+      for (Eigen::Index j = 0; j < h.vessel_joins.cols(); ++j)
+        if (bool(h.arterial_join[j]) == arterial) which.push_back(j);
+      RobinCondition tether;
+      tether.surface = {h.vessel_joins(Eigen::all, which),
+                        arterial ? "arterial joins" : "venous joins"};
+      tether.normal_stiffness_kPa_per_mm = tether.tangential_stiffness_kPa_per_mm = cfg.get_double(
+          arterial ? "mech.arterial_spring_kPa_per_mm" : "mech.vessel_spring_kPa_per_mm");
+      if (!which.empty()) h.problem.robin.push_back(tether);
+    }
     h.problem.dirichlet.clear();
   }
   NewtonOptions newton;

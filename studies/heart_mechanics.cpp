@@ -77,6 +77,34 @@ std::vector<int> anchored_cells(const TetMesh& mesh) {
   return cells;
 }
 
+// Per join face: whether its ring (the join faces connected to it through shared nodes) meets the
+// valve plane and no atrial myocardium, as where the aorta and pulmonary artery leave the
+// ventricles; the caval and pulmonary veins join an atrium.
+std::vector<char> arterial_joins(const IndexMatrix& joins, const std::vector<int>& tissue_label) {
+  const auto n = static_cast<int>(joins.cols());
+  std::vector<int> parent(n);
+  for (int j = 0; j < n; ++j) parent[j] = j;
+  std::function<int(int)> root = [&](int a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  std::map<int, int> face_of_node;
+  for (int j = 0; j < n; ++j)
+    for (int k = 0; k < 6; ++k) {
+      const auto [it, inserted] = face_of_node.try_emplace(joins(k, j), j);
+      if (!inserted) parent[root(j)] = root(it->second);
+    }
+  std::map<int, bool> valve, atrial;
+  for (int j = 0; j < n; ++j) {
+    valve[root(j)] = valve[root(j)] || tissue_label[j] == data::kValvePlane;
+    atrial[root(j)] = atrial[root(j)] || tissue_label[j] == data::kLaMyocardium ||
+                      tissue_label[j] == data::kRaMyocardium;
+  }
+  std::vector<char> arterial(n);
+  for (int j = 0; j < n; ++j) arterial[j] = valve[root(j)] && !atrial[root(j)];
+  return arterial;
+}
+
 } // namespace
 
 HeartSolid heart_solid(const data::HeartModel& model, const HeartTissue& tissue) {
@@ -190,6 +218,10 @@ HeartSolid heart_solid(const data::HeartModel& model, const HeartTissue& tissue)
   joins << faces.triangles(Eigen::all, outward_joins),
       reversed_triangles(faces.triangles(Eigen::all, inward_joins));
   h.vessel_joins = renumbered(joins, new_of_old, "a vessel join");
+  std::vector<int> tissue_label;
+  for (Eigen::Index f : outward_joins) tissue_label.push_back(faces.owner_label[f]);
+  for (Eigen::Index f : inward_joins) tissue_label.push_back(faces.neighbour_label[f]);
+  h.arterial_join = arterial_joins(h.vessel_joins, tissue_label);
   return h;
 }
 

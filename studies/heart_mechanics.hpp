@@ -37,6 +37,8 @@ struct HeartSolid {
   // 6-node triangles where the solved tissue meets the vessel walls (solid node ids, oriented
   // out of the tissue): the held nodes' faces, for a tether by springs instead.
   IndexMatrix vessel_joins;
+  // Per vessel_joins column: 1 where an artery (aorta, pulmonary trunk) leaves the heart.
+  std::vector<char> arterial_join;
 };
 HeartSolid heart_solid(const data::HeartModel& model, const HeartTissue& tissue = {});
 

@@ -215,7 +215,10 @@ const Schema& study_schema() {
                          "(normal and tangential, mech.vessel_spring_kPa_per_mm), or the nodes "
                          "held (the cells next to a held ring were crushed, some inverted)"));
     s.add(number_setting("mech.vessel_spring_kPa_per_mm", 10.0, "kPa/mm", 1e-6, 1e6,
-                         "vessel tether springs: stiffness per join area"));
+                         "vessel tether springs: stiffness per join area of the veins"));
+    s.add(number_setting("mech.arterial_spring_kPa_per_mm", 10.0, "kPa/mm", 1e-6, 1e6,
+                         "vessel tether springs: the same where the aorta and pulmonary trunk "
+                         "leave the heart (they move with the AV plane)"));
     s.add(number_setting("mech.ventricular_t_ref_kPa", 120.0, "kPa", 0, 1e4,
                          "reference tension of the ventricles' tension model (Land 2017: 120)"));
     s.add(number_setting("mech.atrial_t_ref_kPa", 120.0, "kPa", 0, 1e4,

@@ -7,6 +7,7 @@
 #include "test_helpers.hpp"
 
 #include <cmath>
+#include <functional>
 #include <gtest/gtest.h>
 #include <map>
 #include <set>
@@ -113,6 +114,52 @@ TEST(HeartMechanics, CoarseModelSolidHasClosedCavitiesAndInwardLoads) {
   // A solver builds on it (surfaces are faces of the mesh, every label has a material).
   const SolidSolver solver(h.problem);
   EXPECT_EQ(solver.num_dofs(), 4 * h.problem.mesh.num_points());
+}
+
+// The arterial joins are the two rings where the built-in aorta and pulmonary trunk leave the
+// valve slab: their roots (data/heart_shape.cpp) lie 33 mm apart on the slab's top, so each ring
+// is centred within 10 mm of the valve plane's height and the two about 33 mm apart; the six
+// veins join the atria.
+TEST(HeartMechanics, ArterialJoinsAreTheAortaAndPulmonaryTrunk) {
+  const data::HeartModel& model = test::coarse_model();
+  const HeartSolid h = heart_solid(model);
+  const IndexMatrix& joins = h.vessel_joins;
+  ASSERT_EQ(h.arterial_join.size(), size_t(joins.cols()));
+  const Eigen::Matrix3Xd& X = h.problem.mesh.points;
+  // Rings of arterial faces: connected through shared nodes (union-find).
+  std::map<int, int> parent;
+  std::function<int(int)> root = [&](int a) {
+    if (!parent.count(a)) parent[a] = a;
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  int arterial = 0;
+  for (Eigen::Index j = 0; j < joins.cols(); ++j) {
+    if (!h.arterial_join[j]) continue;
+    ++arterial;
+    for (int k = 1; k < 6; ++k) parent[root(joins(k, j))] = root(joins(0, j));
+  }
+  std::map<int, Eigen::Vector3d> sum;
+  std::map<int, int> count;
+  for (Eigen::Index j = 0; j < joins.cols(); ++j)
+    if (h.arterial_join[j]) {
+      const int r = root(joins(0, j));
+      if (!sum.count(r)) sum[r] = Eigen::Vector3d::Zero();
+      sum[r] += (X.col(joins(0, j)) + X.col(joins(1, j)) + X.col(joins(2, j))) / 3, ++count[r];
+    }
+  ASSERT_EQ(sum.size(), 2u) << arterial << " arterial join faces";
+  EXPECT_LT(arterial, joins.cols() / 2); // six veins against two arteries
+  std::vector<Eigen::Vector3d> centres;
+  const double valve = valve_plane_height_mm(h, model);
+  for (const auto& [r, s] : sum) {
+    centres.push_back(s / count[r]);
+    EXPECT_NEAR(model.height_above_apex_mm(centres.back()), valve, 10.0);
+  }
+  std::printf("%d arterial join faces of %d; rings %.1f and %.1f mm above the apex (valve plane "
+              "%.1f), %.1f mm apart\n",
+              arterial, int(joins.cols()), model.height_above_apex_mm(centres[0]),
+              model.height_above_apex_mm(centres[1]), valve, (centres[0] - centres[1]).norm());
+  EXPECT_NEAR((centres[0] - centres[1]).norm(), 33, 8);
 }
 
 TEST(HeartMechanics, MyocardiumTakesTheChosenPassiveLawAndStiffnessScale) {
