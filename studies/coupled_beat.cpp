@@ -416,7 +416,7 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
                 "wall intersects it: is mech.pericardium none?): " +
                 e.what());
   }
-  const double duration = cfg.get_double("beat.duration_ms");
+  const double duration = cfg.get_double("beat.duration_ms"), period = loop.params().period_ms;
   const double heart_every = cfg.get_double("mech.output_every_ms"),
                vm_every = cfg.get_double("beat.vm_every_ms");
   const int steps =
@@ -449,7 +449,6 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     }
     // The next sample starts a beat: its motion is measured from here, so that the metrics are
     // the last beat's, as the haemodynamic ones are.
-    const double period = loop.params().period_ms;
     if (k + 1 < steps &&
         mechanics::beat_index(t + settings.dt_ms, period) != mechanics::beat_index(t, period)) {
       cycle_start = x;
@@ -460,7 +459,7 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     };
     write_frames(t, x, due(heart_every), due(vm_every));
     // The traces, figures and metrics so far, so that an interrupted beat keeps them.
-    if (due(heart_every)) report_beats(run, samples, loop.params().period_ms);
+    if (due(heart_every)) report_beats(run, samples, period);
     if (checkpoint_every > 0 && due(checkpoint_every)) write_checkpoint();
     if (due(ecg_every)) {
       try {
@@ -498,7 +497,7 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   run.add_stage_time("circulation", cost.circulation_s);
   cost.simulated_ms = beat.time_ms();
   cost.newton_iterations = record.newton_iterations;
-  report_beats(run, samples, loop.params().period_ms);
+  report_beats(run, samples, period);
   if (torso) torso->finish(cfg, run);
   // Where the solid is most compressed: a collapsing element is a first suspect of a stall.
   const SolidSolver::JacobianMinimum lowest_J = solid.min_jacobian();

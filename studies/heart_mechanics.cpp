@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <array>
-#include <functional>
 #include <map>
 #include <set>
 
@@ -32,22 +31,30 @@ IndexMatrix renumbered(const IndexMatrix& ids, const std::vector<int>& new_of_ol
   return out;
 }
 
+// Union-find over 0..n-1 with path halving.
+struct DisjointSets {
+  std::vector<int> parent;
+  explicit DisjointSets(int n) : parent(n) {
+    for (int i = 0; i < n; ++i) parent[i] = i;
+  }
+  int root(int a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  }
+  void join(int a, int b) { parent[root(a)] = root(b); }
+};
+
 // Cells of the solved tissue that the held nodes keep in place: face-connected pieces (a piece
 // joined to the rest by an edge or a vertex only would hinge freely) that are the largest or
 // hold at least three vertices where a vessel joins them. Mesh_3 leaves a few such loose cells
 // of fat; without this their rigid motions make the tangent singular.
 std::vector<int> anchored_cells(const TetMesh& mesh) {
-  std::vector<int> cells, parent(mesh.num_cells());
+  std::vector<int> cells;
+  DisjointSets sets(mesh.num_cells());
   std::vector<char> held(mesh.num_points(), 0);
-  for (int c = 0; c < mesh.num_cells(); ++c) {
-    parent[c] = c;
+  for (int c = 0; c < mesh.num_cells(); ++c)
     if (mesh.labels[c] == data::kVesselWall)
       for (int k = 0; k < 4; ++k) held[mesh.cells(k, c)] = 1;
-  }
-  std::function<int(int)> root = [&](int a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  };
   std::map<std::array<int, 3>, int> face_owner;
   for (int c = 0; c < mesh.num_cells(); ++c) {
     if (!is_solved(mesh.labels[c])) continue;
@@ -57,22 +64,23 @@ std::vector<int> anchored_cells(const TetMesh& mesh) {
         if (k != skip) f[j++] = mesh.cells(k, c);
       std::sort(f.begin(), f.end());
       const auto [it, inserted] = face_owner.try_emplace(f, c);
-      if (!inserted) parent[root(c)] = root(it->second);
+      if (!inserted) sets.join(c, it->second);
     }
   }
   std::map<int, int> size;
   std::map<int, std::set<int>> held_vertices;
   for (int c = 0; c < mesh.num_cells(); ++c) {
     if (!is_solved(mesh.labels[c])) continue;
-    ++size[root(c)];
+    ++size[sets.root(c)];
     for (int k = 0; k < 4; ++k)
-      if (held[mesh.cells(k, c)]) held_vertices[root(c)].insert(mesh.cells(k, c));
+      if (held[mesh.cells(k, c)]) held_vertices[sets.root(c)].insert(mesh.cells(k, c));
   }
   int largest = -1;
   for (const auto& [r, n] : size)
     if (largest < 0 || n > size[largest]) largest = r;
   for (int c = 0; c < mesh.num_cells(); ++c)
-    if (is_solved(mesh.labels[c]) && (root(c) == largest || held_vertices[root(c)].size() >= 3))
+    if (is_solved(mesh.labels[c]) &&
+        (sets.root(c) == largest || held_vertices[sets.root(c)].size() >= 3))
       cells.push_back(c);
   return cells;
 }
@@ -82,26 +90,21 @@ std::vector<int> anchored_cells(const TetMesh& mesh) {
 // ventricles; the caval and pulmonary veins join an atrium.
 std::vector<char> arterial_joins(const IndexMatrix& joins, const std::vector<int>& tissue_label) {
   const auto n = static_cast<int>(joins.cols());
-  std::vector<int> parent(n);
-  for (int j = 0; j < n; ++j) parent[j] = j;
-  std::function<int(int)> root = [&](int a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  };
+  DisjointSets rings(n);
   std::map<int, int> face_of_node;
   for (int j = 0; j < n; ++j)
     for (int k = 0; k < 6; ++k) {
       const auto [it, inserted] = face_of_node.try_emplace(joins(k, j), j);
-      if (!inserted) parent[root(j)] = root(it->second);
+      if (!inserted) rings.join(j, it->second);
     }
-  std::map<int, bool> valve, atrial;
+  std::vector<char> valve(n, 0), atrial(n, 0); // per ring root
   for (int j = 0; j < n; ++j) {
-    valve[root(j)] = valve[root(j)] || tissue_label[j] == data::kValvePlane;
-    atrial[root(j)] = atrial[root(j)] || tissue_label[j] == data::kLaMyocardium ||
-                      tissue_label[j] == data::kRaMyocardium;
+    const int r = rings.root(j);
+    valve[r] |= tissue_label[j] == data::kValvePlane;
+    atrial[r] |= tissue_label[j] == data::kLaMyocardium || tissue_label[j] == data::kRaMyocardium;
   }
   std::vector<char> arterial(n);
-  for (int j = 0; j < n; ++j) arterial[j] = valve[root(j)] && !atrial[root(j)];
+  for (int j = 0; j < n; ++j) arterial[j] = valve[rings.root(j)] && !atrial[rings.root(j)];
   return arterial;
 }
 
