@@ -353,6 +353,7 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   ElectromechanicsSettings settings;
   settings.dt_ms = cfg.get_double("mech.dt_ms");
   settings.stretch_rate = cfg.get_string("mech.tension_stretch_rate") == "mechanics";
+  settings.reference_stretch = cfg.get_double("mech.tension_reference_stretch");
   const std::vector<int> atrial_nodes = regions[1].nodes;
   ElectromechanicalBeat beat(ep, std::move(regions), mapping, solid, coupling, settings);
   // Atrial systole from the FE atria's own tension (the 0D loop's atrial timing is not theirs).

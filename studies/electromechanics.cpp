@@ -133,8 +133,9 @@ ElectromechanicalStep ElectromechanicalBeat::step() {
     for (Region& r : regions_) {
       const std::vector<int>& nodes = r.where.nodes;
       for (size_t j = 0; j < nodes.size(); ++j)
-        r.cai[j] = cai[nodes[j]], r.stretch[j] = stretch_[nodes[j]],
-        r.rate[j] = settings_.stretch_rate ? stretch_rate_[nodes[j]] : 0.0;
+        r.cai[j] = cai[nodes[j]], r.stretch[j] = settings_.reference_stretch * stretch_[nodes[j]],
+        r.rate[j] =
+            settings_.stretch_rate ? settings_.reference_stretch * stretch_rate_[nodes[j]] : 0.0;
       const int m = static_cast<int>(nodes.size()), trpn = r.where.model->troponin_index();
       const double dt = ep_.time_ms() - before;
       if (strongly_coupled_ && trpn >= 0)

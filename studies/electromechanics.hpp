@@ -17,6 +17,10 @@ struct ElectromechanicsSettings {
   // or zero: with the rate one step behind, mesh-scale wall motion can drive it to 30 times the
   // physiological 1-3 1/s, and the tension follows.
   bool stretch_rate = true;
+  // The tension models' fibre stretch at the solid's reference (their lambda = 1 is the slack
+  // sarcomere; a reference above slack, e.g. one unloaded only part of the way, is above 1): they
+  // see the solid's stretch and its rate times this.
+  double reference_stretch = 1.0;
 };
 
 struct ElectromechanicalStep {

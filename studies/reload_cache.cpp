@@ -15,6 +15,7 @@ ReloadCache::ReloadCache(const Config& cfg, const std::string& model_hash) {
                                       {"mech", "output_every_ms"},
                                       {"mech", "tether_beat_scale"}, // act after the inflation
                                       {"mech", "robin_beat_scale"},
+                                      {"mech", "tension_reference_stretch"}, // passive inflation
                                       {"beat", "duration_ms"},
                                       {"beat", "beats"},
                                       {"beat", "output_every_ms"},

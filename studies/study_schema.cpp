@@ -234,6 +234,10 @@ const Schema& study_schema() {
                          "(the diastatic force is kept as a preload)"));
     s.add(number_setting("mech.robin_beat_scale", 1.0, "", 0, 1e3,
                          "the same for the pericardial Robin springs"));
+    s.add(number_setting("mech.tension_reference_stretch", 1.0, "", 0.5, 2,
+                         "fibre stretch of the solid's reference as the tension models see it "
+                         "(their 1 is the slack sarcomere; the unloaded reference lies only 10% "
+                         "below the imaged heart, docs/mechanics.md)"));
     s.add(number_setting("mech.ventricular_t_ref_kPa", 480.0, "kPa", 0, 1e4,
                          "reference tension of the ventricles' tension model (Land 2017: 120; "
                          "with it the coupled heart ejects about 9%, docs/mechanics.md)"));

@@ -207,6 +207,71 @@ TEST(Electromechanics, StrongCouplingWithOHaraRudysTroponinAffinityKeepsItsCalci
                Error);
 }
 
+// A tension model that keeps the fibre stretch and rate of its last step (what the beat gave it).
+class InputRecorder : public ep::TensionModel {
+public:
+  explicit InputRecorder(const ep::TensionModel& inner) : inner_(inner) {}
+  std::string id() const override { return inner_.id(); }
+  std::vector<std::string> state_names() const override { return inner_.state_names(); }
+  std::vector<double> initial_state() const override { return inner_.initial_state(); }
+  void step(int n, double dt_ms, const double* cai_mM, const double* stretch, const double* rate,
+            double* states, double* tension_kPa) const override {
+    stretch_.assign(stretch, stretch + n), rate_.assign(rate, rate + n);
+    inner_.step(n, dt_ms, cai_mM, stretch, rate, states, tension_kPa);
+  }
+  double tension_kPa(const double* y, double stretch) const override {
+    return inner_.tension_kPa(y, stretch);
+  }
+  void rhs(const double* y, double cai_mM, double stretch, double rate,
+           double* dydt) const override {
+    inner_.rhs(y, cai_mM, stretch, rate, dydt);
+  }
+  Eigen::VectorXd stretch() const {
+    return Eigen::Map<const Eigen::VectorXd>(stretch_.data(), stretch_.size());
+  }
+  Eigen::VectorXd rate() const {
+    return Eigen::Map<const Eigen::VectorXd>(rate_.data(), rate_.size());
+  }
+
+private:
+  const ep::TensionModel& inner_;
+  mutable std::vector<double> stretch_, rate_;
+};
+
+TEST(Electromechanics, TensionModelsSeeTheStretchOfAReferenceAboveSlack) {
+  // With the reference at 1.1 times the slack length the tension model gets the solid's fibre
+  // stretch and rate times 1.1 at every node and step, and Land's length-dependent activation
+  // (h(1.1) = 1.23, Ca50 24% lower) gives a stronger contraction than from a slack reference.
+  EllipsoidLv slack, stretched;
+  stretched.settings.reference_stretch = 1.1;
+  const auto land = ep::make_tension_model("land2017");
+  const InputRecorder seen_slack(*land), seen(*land);
+  ElectromechanicalBeat a(*slack.monodomain, seen_slack, *slack.mapping, *slack.solid,
+                          *slack.coupled, slack.settings);
+  ElectromechanicalBeat b(*stretched.monodomain, seen, *stretched.mapping, *stretched.solid,
+                          *stretched.coupled, stretched.settings);
+  double moved = 0;
+  while (a.time_ms() < 60 - 1e-9) {
+    ASSERT_TRUE(a.step().converged);
+    ASSERT_TRUE(b.step().converged);
+    // The last sub-step's inputs are the kinematics at the step's start, which fibre_stretch()
+    // still holds.
+    ASSERT_LT((seen.stretch() - 1.1 * b.fibre_stretch()).cwiseAbs().maxCoeff(), 1e-14);
+    ASSERT_LT((seen.rate() - 1.1 * b.fibre_stretch_rate()).cwiseAbs().maxCoeff(), 1e-14);
+    ASSERT_LT((seen_slack.stretch() - a.fibre_stretch()).cwiseAbs().maxCoeff(), 1e-14);
+    moved = std::max(moved, (b.fibre_stretch().array() - 1).abs().maxCoeff());
+  }
+  EXPECT_GT(moved, 0.01); // the checks cover a deforming wall
+  const double ratio = b.tension_kPa().maxCoeff() / a.tension_kPa().maxCoeff();
+  const double ejected_a = slack.coupled->fe_volume_mL(0),
+               ejected_b = stretched.coupled->fe_volume_mL(0);
+  std::printf(
+      "reference stretch 1.1 against 1: peak tension x%.2f at 60 ms, LV %.2f against %.2f mL\n",
+      ratio, ejected_b, ejected_a);
+  EXPECT_GT(ratio, 1.23); // h alone; the lower Ca50 adds to it while the calcium rises
+  EXPECT_LT(ejected_b, ejected_a);
+}
+
 TEST(Electromechanics, ARestartFromTheSavedStateRepeatsTheUninterruptedBeat) {
   // Saved while the tension rises (cells stimulated at 20 ms), written to HDF5 and read into a
   // second, newly built beat: the steps after it match the first beat's within what the Newton

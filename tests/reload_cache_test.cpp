@@ -20,7 +20,8 @@ TEST(ReloadCache, OutputSettingsShareAnEntryAndPhysicalOnesDoNot) {
   EXPECT_EQ(base.file(),
             ReloadCache(settings(dir, {"beat.duration_ms=50", "beat.output_every_ms=4",
                                        "beat.checkpoint_every_ms=20", "forward.layer_update=remesh",
-                                       "mech.tether_beat_scale=0.5", "mech.robin_beat_scale=0.5"}),
+                                       "mech.tether_beat_scale=0.5", "mech.robin_beat_scale=0.5",
+                                       "mech.tension_reference_stretch=1.1"}),
                         "m")
                 .file());
   // Another model (the same settings, meshed by other code) has its own entry.
