@@ -711,6 +711,12 @@ int SolidSolver::preconditioned_solve(const SparseMatrix& K, const Eigen::Vector
 }
 
 void SolidSolver::factorize(const SparseMatrix& K) {
+  const auto t0 = Clock::now();
+  factorize_tangent(K);
+  factorization_seconds_ += seconds_since(t0);
+}
+
+void SolidSolver::factorize_tangent(const SparseMatrix& K) {
   factorized_ = false;
   ++factorizations_done_;
   use_cholmod_ = false;

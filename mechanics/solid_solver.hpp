@@ -176,6 +176,10 @@ public:
     int cell;
   };
   JacobianMinimum min_jacobian() const; // smallest det F over the Gauss points, and its cell
+  // Factorizations of the tangent since construction and their wall time (s): the part of the
+  // mechanics that the modified Newton trades against stale iterations.
+  long factorizations() const { return factorizations_done_; }
+  double factorization_seconds() const { return factorization_seconds_; }
 
   // The static residual f_int - f_ext (mN) and its tangent at u, before boundary conditions (for
   // verification against finite differences). False if an element inverts.
@@ -222,7 +226,9 @@ private:
   bool factorized_ = false, use_cholmod_ = false, refactorize_ = false;
   int krylov_iterations_since_factorization_ = 0; // GMRES modes
   void factorize(const SparseMatrix& K);
+  void factorize_tangent(const SparseMatrix& K); // the work of factorize, which times it
   long factorizations_done_ = 0;
+  double factorization_seconds_ = 0;
   Eigen::MatrixXd border_;         // K^-1 (-dR/dp) of a volume coupling, for the factorization
   long border_factorization_ = -1; // it was computed with
   void solve_factorized(const Eigen::VectorXd& rhs, Eigen::VectorXd& du);

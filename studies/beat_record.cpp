@@ -28,6 +28,7 @@ void BeatRecord::save(io::StateArrays& out) const {
           std::vector<double>{esv_mL, twist_apex_deg, twist_base_deg, avpd_lv_mm, avpd_rv_mm,
                               avpd_septum_mm, double(newton_iterations), double(cuts),
                               apex_shift_mm});
+  out.put("record.det_F", std::vector<double>{min_det_F, double(min_det_F_cell), min_det_F_ms});
 }
 
 void BeatRecord::load(const io::StateArrays& in) {
@@ -56,6 +57,10 @@ void BeatRecord::load(const io::StateArrays& in) {
   avpd_lv_mm = m[3], avpd_rv_mm = m[4], avpd_septum_mm = m[5];
   newton_iterations = static_cast<int>(m[6]), cuts = static_cast<int>(m[7]);
   apex_shift_mm = m.size() > 8 ? m[8] : 0;
+  if (in.contains("record.det_F")) { // not in checkpoints of before
+    const std::vector<double>& j = in.get("record.det_F", 3);
+    min_det_F = j[0], min_det_F_cell = static_cast<int>(j[1]), min_det_F_ms = j[2];
+  }
 }
 
 } // namespace beatfield

@@ -190,10 +190,10 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     const double k = cfg.get_double("mech.robin_normal_kPa_per_mm"),
                  c = cfg.get_double("mech.robin_damping_kPa_ms_per_mm");
     if (cfg.get_string("mech.robin_extent") == "epicardium") {
-      h.problem.robin.push_back({{h.epicardium, "epicardium"}, k, 0, c, 0});
+      h.problem.robin.push_back({{h.epicardium, "epicardium"}, k, 0, c, 0, {}});
     } else {
       for (const EpicardialBand& b : apex_to_base_bands(h, model, 10))
-        h.problem.robin.push_back({{b.faces, "epicardium"}, b.scale * k, 0, b.scale * c, 0});
+        h.problem.robin.push_back({{b.faces, "epicardium"}, b.scale * k, 0, b.scale * c, 0, {}});
     }
   }
   if (cfg.get_string("mech.vessel_tether") == "springs") {
@@ -442,6 +442,8 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   double& tension_s = cost.tension_s;
   double& mech_s = cost.mechanics_s;
   std::string failure;
+  const long factorizations_before = solid.factorizations();
+  const double factorization_s_before = solid.factorization_seconds();
   for (int k = 0; k < steps; ++k) {
     const ElectromechanicalStep r = beat.step();
     ep_s += r.ep_s, tension_s += r.tension_s, mech_s += r.mechanics_s;
@@ -455,6 +457,8 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     const double t = beat.time_ms();
     const Eigen::Matrix3Xd x = solid.current_points();
     const Eigen::Matrix3Xd& x0 = cycle_start;
+    const SolidSolver::JacobianMinimum J = solid.min_jacobian();
+    record.note_det_F(J.det_F, J.cell, t);
     record.avpd_lv_mm = std::max(record.avpd_lv_mm, motion.descent(motion.lv(), x0, x));
     record.avpd_rv_mm = std::max(record.avpd_rv_mm, motion.descent(motion.rv(), x0, x));
     record.avpd_septum_mm = std::max(record.avpd_septum_mm, motion.descent(motion.septum(), x0, x));
@@ -514,11 +518,17 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   run.add_stage_time("circulation", cost.circulation_s);
   cost.simulated_ms = beat.time_ms();
   cost.newton_iterations = record.newton_iterations;
+  cost.factorizations = solid.factorizations() - factorizations_before;
+  cost.factorization_s = solid.factorization_seconds() - factorization_s_before;
   report_beats(run, samples, period);
   if (torso) torso->finish(cfg, run);
-  // Where the solid is most compressed: a collapsing element is a first suspect of a stall.
+  // Where the solid is most compressed now and was over the run: a collapsing element is a first
+  // suspect of a stall.
   const SolidSolver::JacobianMinimum lowest_J = solid.min_jacobian();
   const int lowest_J_label = lowest_J.cell < 0 ? -1 : h.problem.mesh.labels[lowest_J.cell];
+  record.note_det_F(lowest_J.det_F, lowest_J.cell, beat.time_ms());
+  const int run_lowest_label =
+      record.min_det_F_cell < 0 ? -1 : h.problem.mesh.labels[record.min_det_F_cell];
   run.set_metrics({{"apex_shift_mm", record.apex_shift_mm},
                    {"avpd_lv_mm", record.avpd_lv_mm},
                    {"avpd_rv_mm", record.avpd_rv_mm},
@@ -528,9 +538,13 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
                    {"mech_unknowns", solid.num_dofs()},
                    {"coupling_steps", static_cast<int>(samples.size()) - 1},
                    {"newton_iterations", record.newton_iterations},
+                   {"mech_factorizations", static_cast<double>(cost.factorizations)},
+                   {"mech_factorization_s", cost.factorization_s},
                    {"step_cuts", record.cuts},
-                   {"min_det_F", lowest_J.det_F},
-                   {"min_det_F_label", lowest_J_label},
+                   {"min_det_F", record.min_det_F},
+                   {"min_det_F_label", run_lowest_label},
+                   {"min_det_F_ms", record.min_det_F_ms},
+                   {"final_min_det_F", lowest_J.det_F},
                    {"seconds_per_simulated_ms",
                     (ep_s + tension_s + mech_s + cost.circulation_s + cost.torso_s) /
                         std::max(1e-9, beat.time_ms() - t_first)}});

@@ -20,6 +20,8 @@ struct CoupledBeatCost {
   double simulated_ms = 0, reload_s = 0;
   double ep_s = 0, tension_s = 0, mechanics_s = 0, circulation_s = 0, torso_s = 0;
   int newton_iterations = 0;
+  long factorizations = 0;    // of the heart's tangent in the beat's steps
+  double factorization_s = 0; // their part of mechanics_s
 };
 CoupledBeatCost run_coupled_beat(const Config& config, RunFolder& run, bool quiet, bool torso);
 

@@ -525,7 +525,11 @@ TEST(Cli, DynamicBeatOnTheCoarseModelMovesTheConductorEveryFrame) {
     EXPECT_NEAR(m[v + "_diastatic_volume_ml"].get<double>(), imaged, 0.01 * imaged) << v;
     EXPECT_LT(m[v + "_reference_volume_ml"].get<double>(), 0.95 * imaged) << v;
   }
+  // The smallest det F is the run's, at one of its steps, so never above the last step's.
   EXPECT_GT(m["min_det_F"].get<double>(), 0.0);
+  EXPECT_LE(m["min_det_F"].get<double>(), m["final_min_det_F"].get<double>());
+  EXPECT_GE(m["min_det_F_ms"].get<double>(), 0.0);
+  EXPECT_LE(m["min_det_F_ms"].get<double>(), 24.0);
   EXPECT_GE(m["layer_kept_frames"].get<int>(), 1);
   EXPECT_GT(m["forward_solve_iterations_mean"].get<double>(), 1.0); // kept factors were used
   for (const char* f : {"heart.xdmf", "vm_frames.xdmf", "circulation.csv", "ecg.png"})
