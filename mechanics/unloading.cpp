@@ -4,6 +4,7 @@
 #include "core/mesh_measures.hpp"
 
 #include <algorithm>
+#include <array>
 
 namespace beatfield {
 namespace {
@@ -13,14 +14,30 @@ constexpr int kMaxHalvings = 20; // a node's update at 2^-20: held
 } // namespace
 
 UnloadingReport unload_reference(SolidProblem& problem, const LoadReference& load, double tolerance,
-                                 int max_iterations, const std::vector<char>& movable) {
+                                 int max_iterations, const std::vector<char>& movable,
+                                 const std::vector<char>& straight_cells) {
   if (max_iterations < 1) throw Error("unloading: max_iterations must be at least 1");
   const Eigen::Matrix3Xd image = problem.mesh.points;
   if (!movable.empty() && movable.size() != static_cast<size_t>(image.cols()))
     throw Error("unloading: " + std::to_string(movable.size()) + " movable flags for " +
                 std::to_string(image.cols()) + " nodes");
+  const TetMesh& mesh = problem.mesh;
+  if (!straight_cells.empty() &&
+      (straight_cells.size() != static_cast<size_t>(mesh.num_cells()) || mesh.order() != 2))
+    throw Error("unloading: " + std::to_string(straight_cells.size()) +
+                " straight-cell flags for " + std::to_string(mesh.num_cells()) +
+                " cells (of a P2 mesh)");
+  // The straight cells' edges as (mid-edge node, vertex, vertex).
+  std::vector<std::array<int, 3>> straight_edges;
+  for (size_t c = 0; c < straight_cells.size(); ++c)
+    if (straight_cells[c])
+      for (int e = 0; e < 6; ++e)
+        straight_edges.push_back({mesh.cells(4 + e, static_cast<int>(c)),
+                                  mesh.cells(kTetEdges[e][0], static_cast<int>(c)),
+                                  mesh.cells(kTetEdges[e][1], static_cast<int>(c))});
   Eigen::RowVectorXd moves = Eigen::RowVectorXd::Ones(image.cols());
   for (size_t i = 0; i < movable.size(); ++i) moves(i) = movable[i] ? 1 : 0;
+  for (const auto& e : straight_edges) moves(e[0]) = 0; // follow their vertices, not measured
   UnloadingReport rep;
   Eigen::Matrix3Xd previous, loaded; // last mismatch, for the relaxation
   Eigen::RowVectorXd scale;          // per node: the fraction of the last update it took
@@ -63,8 +80,10 @@ UnloadingReport unload_reference(SolidProblem& problem, const LoadReference& loa
     const Eigen::Matrix3Xd loaded_reference = problem.mesh.points;
     scale = moves;
     for (int halvings = 0;; ++halvings) {
-      problem.mesh.points =
-          loaded_reference + omega * (mismatch.array().rowwise() * scale.array()).matrix();
+      Eigen::Matrix3Xd update = omega * (mismatch.array().rowwise() * scale.array()).matrix();
+      for (const auto& e : straight_edges)
+        update.col(e[0]) = 0.5 * (update.col(e[1]) + update.col(e[2]));
+      problem.mesh.points = loaded_reference + update;
       const std::vector<int> inverted = mesh_quality(problem.mesh).inverted_cells;
       if (inverted.empty()) break;
       if (halvings == kMaxHalvings) {

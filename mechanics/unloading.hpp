@@ -35,10 +35,14 @@ using LoadReference = std::function<bool(const SolidProblem& reference, Eigen::M
 // max_error_mm says how far the held ones are. On return
 // problem.mesh.points holds the reference positions (when not converged, the last one loaded). With
 // `movable` (per node, empty for all) only those nodes are moved and measured; the others keep
-// their imaged positions as reference.
+// their imaged positions as reference. Cells flagged in `straight_cells` (per cell, empty for none;
+// soft passive tissue) keep straight edges: their mid-edge nodes take the mean update of the
+// edge's vertices and are not measured, so that a reference cell cannot fold at a corner where
+// its vertices' tet does not (the mismatch of a soft layer's mid-edge nodes curves it).
 UnloadingReport unload_reference(SolidProblem& problem, const LoadReference& load,
                                  double tolerance_mm, int max_iterations,
-                                 const std::vector<char>& movable = {});
+                                 const std::vector<char>& movable = {},
+                                 const std::vector<char>& straight_cells = {});
 // The same with x(X) the static equilibrium under the pressures (kPa, one per pressure surface)
 // applied in load_steps increments.
 UnloadingReport unload_reference(SolidProblem& problem, const std::vector<double>& pressures_kPa,

@@ -100,7 +100,13 @@ HeartUnloading unload_heart(SolidProblem& problem, const InflationSettings& sett
     out.solver = std::move(solid);
     return true;
   };
-  out.report = unload_reference(problem, load, tolerance_mm, max_iterations, movable);
+  // The valve plane and fat (tens of times softer than the myocardium) keep straight edges: their
+  // mid-edge nodes' mismatch folded a sixth of the coarse fat at a corner of the reference.
+  std::vector<char> straight(problem.mesh.num_cells(), 0);
+  for (int c = 0; c < problem.mesh.num_cells(); ++c)
+    straight[c] = problem.mesh.labels[c] == data::kValvePlane ||
+                  problem.mesh.labels[c] == data::kEpicardialFat;
+  out.report = unload_reference(problem, load, tolerance_mm, max_iterations, movable, straight);
   for (size_t k = 0; k < out.report.relaxation_history.size(); ++k)
     settings.say("unloading update " + std::to_string(k + 1) + ": factor " +
                  std::to_string(out.report.relaxation_history[k]) + ", restrained at " +

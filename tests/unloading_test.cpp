@@ -2,10 +2,13 @@
 // ellipsoid: reloading the found reference reproduces the imaged (loaded) geometry, and the
 // reference cavity is smaller than the imaged one.
 #include "core/mesh_measures.hpp"
+#include "core/shape_functions.hpp"
 #include "mechanics/land_benchmark.hpp"
 #include "mechanics/unloading.hpp"
 
+#include <Eigen/LU>
 #include <gtest/gtest.h>
+#include <limits>
 
 namespace beatfield {
 namespace {
@@ -75,6 +78,65 @@ TEST(Unloading, AnUpdateThatWouldInvertIsHeldBackOnlyWhereItWould) {
     EXPECT_GT(n, 0);
     EXPECT_LT(n, p.mesh.num_points() / 2); // around the stuck vertex, not everywhere
   }
+}
+
+// Smallest det(dx/dxi) of a P2 cell at its four corners (where a curved cell folds first; the
+// quadrature points lie inside).
+double corner_jacobian(const TetMesh& m, int c) {
+  const Eigen::Vector3d corners[4] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& xi : corners) {
+    const Eigen::MatrixXd dN = tet_shape_gradients(2, xi); // 10 x 3
+    Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
+    for (int a = 0; a < 10; ++a) J += m.points.col(m.cells(a, c)) * dN.row(a);
+    lowest = std::min(lowest, J.determinant());
+  }
+  return lowest;
+}
+
+// A soft layer (half the box) whose loaded mid-edge nodes bulge by 0.2 mm, most of a 1/3 mm cell,
+// beyond a uniform shift of the rest: the plain fixed point takes the bulge into the reference
+// and folds cells at their corners, which the quadrature-point check does not see; with the
+// layer's cells straight their mid-edge nodes follow the vertices (exactly the shifted
+// midpoints), every corner stays as in the image, and the measured nodes reach X = x_img - shift.
+TEST(Unloading, StraightCellsOfASoftLayerDoNotFoldAtTheirCorners) {
+  SolidProblem p;
+  p.mesh = make_quadratic(make_box_mesh(1, 1, 1, 3, 3, 3));
+  p.mesh.labels.assign(p.mesh.num_cells(), 1);
+  const Eigen::Matrix3Xd image = p.mesh.points;
+  const Eigen::Vector3d shift(0.1, -0.05, 0.2), bulge(0.2, 0.15, -0.1);
+  std::vector<char> soft(p.mesh.num_cells(), 0), bulging(p.mesh.num_points(), 0);
+  for (int c = 0; c < p.mesh.num_cells(); ++c) {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int a = 0; a < 4; ++a) centre += image.col(p.mesh.cells(a, c)) / 4;
+    soft[c] = centre.x() < 0.5;
+    if (soft[c])
+      for (int a = 4; a < 10; ++a) bulging[p.mesh.cells(a, c)] = 1;
+  }
+  auto load = [&](const SolidProblem& reference, Eigen::Matrix3Xd& loaded, std::string&) {
+    loaded = reference.mesh.points.colwise() + shift;
+    for (int i = 0; i < loaded.cols(); ++i)
+      if (bulging[i]) loaded.col(i) += bulge;
+    return true;
+  };
+  double image_lowest = std::numeric_limits<double>::infinity();
+  for (int c = 0; c < p.mesh.num_cells(); ++c)
+    image_lowest = std::min(image_lowest, corner_jacobian(p.mesh, c));
+
+  SolidProblem plain = p;
+  unload_reference(plain, load, 1e-9, 8);
+  double plain_lowest = std::numeric_limits<double>::infinity();
+  for (int c = 0; c < plain.mesh.num_cells(); ++c)
+    plain_lowest = std::min(plain_lowest, corner_jacobian(plain.mesh, c));
+  EXPECT_LT(plain_lowest, 0.0);                                 // folded at a corner
+  EXPECT_TRUE(mesh_quality(plain.mesh).inverted_cells.empty()); // unseen at quadrature points
+
+  const UnloadingReport rep = unload_reference(p, load, 1e-9, 8, {}, soft);
+  ASSERT_TRUE(rep.converged) << rep.failure;
+  for (int c = 0; c < p.mesh.num_cells(); ++c)
+    ASSERT_NEAR(corner_jacobian(p.mesh, c) / image_lowest, 1.0, 1e-9) << c; // a shifted image
+  for (int i = 0; i < p.mesh.num_points(); ++i)
+    ASSERT_LT((p.mesh.points.col(i) - (image.col(i) - shift)).norm(), 1e-9) << i;
 }
 
 } // namespace
