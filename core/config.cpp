@@ -161,6 +161,10 @@ SettingSpec flag_setting(std::string key, bool value, std::string help) {
   return {std::move(key), value, "", std::move(help), -1e300, 1e300, {}};
 }
 
+SettingSpec text_setting(std::string key, std::string value, std::string unit, std::string help) {
+  return {std::move(key), std::move(value), std::move(unit), std::move(help), -1e300, 1e300, {}};
+}
+
 Schema& Schema::add(SettingSpec spec) {
   if (find(spec.key)) throw Error("schema: key '" + spec.key + "' is defined twice");
   specs_.push_back(std::move(spec));

@@ -29,6 +29,7 @@ SettingSpec integer_setting(std::string key, long long value, long long min, lon
 SettingSpec choice_setting(std::string key, std::string value, std::vector<std::string> choices,
                            std::string help);
 SettingSpec flag_setting(std::string key, bool value, std::string help);
+SettingSpec text_setting(std::string key, std::string value, std::string unit, std::string help);
 
 class Schema {
 public:

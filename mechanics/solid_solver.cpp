@@ -519,7 +519,7 @@ NewtonReport SolidSolver::newton(const EvaluationFunction& eval, const VolumeCou
       int most = 0;
       bool diverged = false;
       auto gmres = [&](const Eigen::VectorXd& rhs, Eigen::VectorXd& x) {
-        const int k = preconditioned_solve(ev.tangent, rhs, x);
+        const int k = preconditioned_solve(ev.tangent, rhs, x, options_.max_krylov_iterations);
         if (k < 0) diverged = true;
         most = std::max(most, k), rep.krylov_iterations += std::max(k, 0);
       };
@@ -553,14 +553,35 @@ NewtonReport SolidSolver::newton(const EvaluationFunction& eval, const VolumeCou
       // A factorization from an earlier iteration (or step) is tried first; its step is kept only
       // if it contracts the residual enough, otherwise the current tangent is factorized.
       const bool stale = factorized_ && options_.reuse_factorization && !refactorize_;
+      // The stale steps stopped contracting: GMRES on the current tangent with the kept
+      // factorization first (its border B stays the factorization's).
+      const bool rescue = !stale && factorized_ && options_.reuse_factorization &&
+                          options_.rescue_krylov_iterations > 0 &&
+                          (!coupling || border_factorization_ == factorizations_done_);
       const auto t0 = Clock::now();
       try {
-        if (!stale) {
+        bool rescued = false;
+        if (rescue) {
+          const SparseMatrix& K = with_tangent(ev);
+          bool converged = true;
+          direction(
+              [&](const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+                const int k = preconditioned_solve(K, b, x, options_.rescue_krylov_iterations);
+                converged = converged && k >= 0;
+                rep.krylov_iterations += std::max(k, 0);
+              },
+              du, dp);
+          rescued = converged;
+          rep.rescues += rescued;
+        }
+        if (!stale && !rescued) {
           factorize(with_tangent(ev));
           ++rep.factorizations;
         }
-        direction([this](const Eigen::VectorXd& b, Eigen::VectorXd& x) { solve_factorized(b, x); },
-                  du, dp);
+        if (!rescued)
+          direction(
+              [this](const Eigen::VectorXd& b, Eigen::VectorXd& x) { solve_factorized(b, x); }, du,
+              dp);
       } catch (const Error& e) {
         return failed(std::string("linear solve failed: ") + e.what());
       }
@@ -693,17 +714,17 @@ struct HeldPreconditioner {
 } // namespace
 
 int SolidSolver::preconditioned_solve(const SparseMatrix& K, const Eigen::VectorXd& rhs,
-                                      Eigen::VectorXd& du) {
+                                      Eigen::VectorXd& du, int max_iterations) {
   Eigen::GMRES<SparseMatrix, HeldPreconditioner> gmres;
   gmres.preconditioner().apply = [this](const Eigen::VectorXd& b, Eigen::VectorXd& x) {
-    if (use_cholmod_)
+    if (use_cholmod_ && options_.linear_solver == "block")
       apply_block_preconditioner(b, x);
     else
-      umfpack_->solve(b, x);
+      solve_factorized(b, x);
   };
-  gmres.set_restart(options_.max_krylov_iterations);
+  gmres.set_restart(max_iterations);
   gmres.setTolerance(options_.krylov_tolerance);
-  gmres.setMaxIterations(options_.max_krylov_iterations);
+  gmres.setMaxIterations(max_iterations);
   gmres.compute(K);
   du = gmres.solve(rhs);
   return gmres.info() == Eigen::Success && du.allFinite() ? static_cast<int>(gmres.iterations())

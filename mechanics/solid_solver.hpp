@@ -47,12 +47,18 @@ struct NewtonOptions {
   // this many iterations in all (the iterations per solve grow slowly as it ages; on the Land
   // beam an LU costs about 28 GMRES iterations, and a budget of 4 such costs was the fastest).
   int krylov_iterations_per_factorization = 110;
+  // Modified Newton with a direct solver: when the stale steps stop contracting, an exact Newton
+  // step by GMRES on the current tangent preconditioned by the kept factorization, within this
+  // many iterations (to krylov_tolerance), before a new factorization (0: the factorization at
+  // once). On the heart a factorization costs about a hundred solves with it.
+  int rescue_krylov_iterations = 0;
   bool verbose = false; // one line per Newton iteration on stderr
 };
 
 struct NewtonReport {
   bool converged = false;
   int iterations = 0, factorizations = 0, krylov_iterations = 0;
+  int rescues = 0; // stale factorizations kept by a GMRES step (rescue_krylov_iterations)
   double residual_norm = 0;
   std::string failure; // why it stopped, when not converged
   double assembly_seconds = 0, solve_seconds = 0;
@@ -176,6 +182,8 @@ public:
     int cell;
   };
   JacobianMinimum min_jacobian() const; // smallest det F over the Gauss points, and its cell
+  // From now on (e.g. the beat after a cached inflation): NewtonOptions::rescue_krylov_iterations.
+  void set_rescue_krylov_iterations(int n) { options_.rescue_krylov_iterations = n; }
   // Factorizations of the tangent since construction and their wall time (s): the part of the
   // mechanics that the modified Newton trades against stale iterations.
   long factorizations() const { return factorizations_done_; }
@@ -235,7 +243,8 @@ private:
   // "block": the preconditioner's parts, its application, and GMRES with it (iterations, or -1).
   void factorize_blocks(const SparseMatrix& K);
   void apply_block_preconditioner(const Eigen::VectorXd& r, Eigen::VectorXd& z);
-  int preconditioned_solve(const SparseMatrix& K, const Eigen::VectorXd& rhs, Eigen::VectorXd& du);
+  int preconditioned_solve(const SparseMatrix& K, const Eigen::VectorXd& rhs, Eigen::VectorXd& du,
+                           int max_iterations);
   std::vector<int> pressure_dofs_, other_dofs_; // free vertex pressures; the rest
   SparseMatrix coupling_;                       // pressure rows, other columns
   Eigen::VectorXd lumped_inverse_;              // 1 / row sums of the pressure block

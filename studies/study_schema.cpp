@@ -88,8 +88,8 @@ const Schema& study_schema() {
     s.add(number_setting("ep.fast_endocardial_height", 0.9, "", 0, 1,
                          "fast endocardial layer: up to this fraction of the ventricles' height "
                          "above the apex (the base above it activates last, Durrer et al. 1970)"));
-    s.add({"ep.cache_dir", std::string("runs/cache"), "",
-           "folder of cached calibrations (conductivities per model, dx, dt)"});
+    s.add(text_setting("ep.cache_dir", "runs/cache", "",
+                       "folder of cached calibrations (conductivities per model, dx, dt)"));
     s.add(number_setting("beat.duration_ms", 850.0, "ms", 1, 1e5,
                          "simulated time of the beat (one cycle by default)"));
     s.add(flag_setting("beat.reload_cache", true,
@@ -100,9 +100,10 @@ const Schema& study_schema() {
                          "interval of ECG samples and BSPM frames (the moving heart: a remesh "
                          "and forward solve each)"));
     s.add(number_setting("beat.vm_every_ms", 5.0, "ms", 0.01, 1e5, "interval of Vm snapshots"));
-    s.add({"beat.bspm_map_times_ms", std::string("auto"), "ms",
-           "instants of the BSPM maps, comma-separated, or auto (peaks of the surface RMS in the "
-           "QRS and after it)"});
+    s.add(text_setting(
+        "beat.bspm_map_times_ms", "auto", "ms",
+        "instants of the BSPM maps, comma-separated, or auto (peaks of the surface RMS in the "
+        "QRS and after it)"));
     s.add(number_setting("beat.movie_every_ms", 5.0, "ms", 0.01, 1e5,
                          "interval of BSPM movie frames"));
     s.add(number_setting("beat.cycle_length_ms", 850.0, "ms", 100, 1e4,
@@ -130,6 +131,12 @@ const Schema& study_schema() {
                           "modified Newton: each step on the last factorization is combined with "
                           "up to this many earlier ones (Anderson acceleration) so that the modes "
                           "the old tangent misses converge without a new factorization (0: off)"));
+    s.add(integer_setting("mech.newton_krylov_rescue", 0, 0, 1000,
+                          "modified Newton of the beat: when the stale steps stop contracting, "
+                          "GMRES on the current tangent preconditioned by the kept factorization, "
+                          "within this many iterations, before a new factorization (0: the "
+                          "factorization at once; one costs about a hundred GMRES iterations on "
+                          "the coarse heart)"));
     s.add(number_setting("mech.newton_tolerance_mN", 0.1, "mN", 1e-12, 1e3,
                          "Newton of the heart stops when the residual norm is below this (or 1e-6 "
                          "of its first value); through the step's tangent (mass / (beta dt^2) and "
@@ -211,10 +218,11 @@ const Schema& study_schema() {
     s.add(number_setting("beat.checkpoint_every_ms", 10.0, "ms", 0, 1e5,
                          "coupled beat: interval at which checkpoint.h5 (the whole coupled state) "
                          "is rewritten in the run folder; 0: never"));
-    s.add({"beat.restart_from", std::string(""), "",
-           "coupled beat: a checkpoint.h5 of an earlier run of the same model and settings to "
-           "continue from (its passive inflation and the steps before are not repeated; the new "
-           "run's frames start there, its traces and metrics cover the whole beat)"});
+    s.add(text_setting(
+        "beat.restart_from", "", "",
+        "coupled beat: a checkpoint.h5 of an earlier run of the same model and settings to "
+        "continue from (its passive inflation and the steps before are not repeated; the new "
+        "run's frames start there, its traces and metrics cover the whole beat)"));
     s.add(choice_setting("mech.vessel_tether", "springs", {"held", "springs"},
                          "where the great vessels join the heart: springs on the join faces "
                          "(normal and tangential, mech.vessel_spring_kPa_per_mm), or the nodes "
@@ -318,8 +326,8 @@ const Schema& study_schema() {
                          "helix angle at the endocardium"));
     s.add(number_setting("model.epi_helix_deg", -60.0, "deg", -90, 90,
                          "helix angle at the epicardium"));
-    s.add({"model.cache_dir", std::string("runs/cache"), "",
-           "folder of built models, one per settings hash"});
+    s.add(text_setting("model.cache_dir", "runs/cache", "",
+                       "folder of built models, one per settings hash"));
     // Passive-tissue conductivities at low frequency (the myocardium uses the EP tensors).
     const std::pair<const char*, std::pair<double, const char*>> sigma[] = {
         {"blood", {0.67, "Geddes and Baker 1967"}},

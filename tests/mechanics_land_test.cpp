@@ -14,9 +14,11 @@ struct LandResult {
 
 LandResult solve_land(int number, int refine, double kappa, int steps,
                       const std::string& linear_solver = "umfpack", int anderson_depth = 0,
-                      double reuse_contraction = NewtonOptions{}.reuse_contraction) {
+                      double reuse_contraction = NewtonOptions{}.reuse_contraction,
+                      int rescue_krylov_iterations = 0) {
   LandProblem p = make_land_problem(number, refine, kappa);
   NewtonOptions newton;
+  newton.rescue_krylov_iterations = rescue_krylov_iterations;
   newton.linear_solver = linear_solver;
   newton.anderson_depth = anderson_depth;
   newton.reuse_contraction = reuse_contraction;
@@ -69,6 +71,24 @@ TEST(LandBenchmark, Problem2AndersonAcceleratedStaleNewtonGivesTheSameSolution) 
   EXPECT_LT(anderson.report.factorizations, plain.report.factorizations);
   for (size_t k = 0; k < plain.probe_z_mm.size(); ++k)
     EXPECT_NEAR(anderson.probe_z_mm[k], plain.probe_z_mm[k], 1e-5) << k;
+}
+
+// The same with GMRES on the current tangent, preconditioned by the kept LU, where the stale
+// steps stop contracting: fewer factorizations, the same solution (GMRES to 1e-8, Newton to 1e-10
+// of the first residual).
+TEST(LandBenchmark, Problem2StaleNewtonRescuedByGmresGivesTheSameSolution) {
+  const LandResult anderson = solve_land(2, 1, 10000, 10, "umfpack", 5, 0.85);
+  const LandResult rescued = solve_land(2, 1, 10000, 10, "umfpack", 5, 0.85, 30);
+  ASSERT_TRUE(rescued.report.completed) << rescued.report.failure;
+  std::printf("factorizations: Anderson %d, rescued %d (%d GMRES iterations); Newton iterations "
+              "%d, %d\n",
+              anderson.report.factorizations, rescued.report.factorizations,
+              rescued.report.krylov_iterations, anderson.report.newton_iterations,
+              rescued.report.newton_iterations);
+  EXPECT_GT(rescued.report.krylov_iterations, 0);
+  EXPECT_LT(rescued.report.factorizations, anderson.report.factorizations);
+  for (size_t k = 0; k < anderson.probe_z_mm.size(); ++k)
+    EXPECT_NEAR(rescued.probe_z_mm[k], anderson.probe_z_mm[k], 1e-5) << k;
 }
 
 // Problem 1 (the beam, 10 load steps) with GMRES preconditioned by a kept LU, the benchmark's
