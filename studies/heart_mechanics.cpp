@@ -137,7 +137,7 @@ HeartSolid heart_solid(const data::HeartModel& model, const HeartTissue& tissue)
     p.materials[l] = {myocardium, 1000, 1.06, tissue.active_sheet_fraction,
                       tissue.active_normal_fraction};
   p.materials[data::kValvePlane] = {neo(tissue.valve_mu_kPa), 1000};
-  p.materials[data::kEpicardialFat] = {neo(tissue.fat_mu_kPa), 1000};
+  p.materials[data::kEpicardialFat] = {neo(tissue.fat_mu_kPa), tissue.fat_bulk_kPa};
   const Eigen::Matrix3Xd f = p.mesh.cell_data.at("fibre"), s = p.mesh.cell_data.at("sheet"),
                          n = p.mesh.cell_data.at("normal");
   p.frame = [f, s, n](int cell, const Eigen::Vector3d&) {

@@ -16,6 +16,7 @@ struct HeartTissue {
   double myocardium_stiffness_scale = 1; // multiplies the law's stress parameters (*_kPa)
   double valve_mu_kPa = 50;              // valve plane and annulus
   double fat_mu_kPa = 2;                 // epicardial fat
+  double fat_bulk_kPa = 1000; // its bulk modulus (the tissues' 1000: nearly incompressible)
   double active_sheet_fraction = 0, active_normal_fraction = 0;
 };
 

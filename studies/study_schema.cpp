@@ -271,6 +271,9 @@ const Schema& study_schema() {
                          "shear modulus of the valve plane and annulus (neo-Hookean)"));
     s.add(number_setting("mech.fat_mu_kPa", 2.0, "kPa", 1e-3, 1e5,
                          "shear modulus of the epicardial fat (neo-Hookean)"));
+    s.add(number_setting("mech.fat_bulk_kPa", 1000.0, "kPa", 1e-3, 1e6,
+                         "bulk modulus of the epicardial fat (the tissues' 1000 kPa: nearly "
+                         "incompressible)"));
     s.add(number_setting("mech.output_every_ms", 5.0, "ms", 0.01, 1e5,
                          "interval of the deforming-heart frames"));
     for (const char* v : {"enddiastatic", "enddiastolic", "endsystolic"})

@@ -162,7 +162,7 @@ TEST(HeartMechanics, ArterialJoinsAreTheAortaAndPulmonaryTrunk) {
   EXPECT_NEAR((centres[0] - centres[1]).norm(), 33, 8);
 }
 
-TEST(HeartMechanics, MyocardiumTakesTheChosenPassiveLawAndStiffnessScale) {
+TEST(HeartMechanics, TissuesTakeTheChosenPassiveLawsAndModuli) {
   // Fibre stretch 1.1 in the cell's own frame: Guccione et al. 1991 with the canine fit gives
   // W = C/2 (exp(bf E_ff^2) - 1), E_ff = (1.1^2 - 1) / 2 = 0.105; Usyk with Gurev's parameters
   // C/2 (exp(bff E_ff^2) - 1).
@@ -191,6 +191,14 @@ TEST(HeartMechanics, MyocardiumTakesTheChosenPassiveLawAndStiffnessScale) {
     EXPECT_NEAR(soft.problem.materials.at(data::kValvePlane).law->evaluate(C, R).energy_kPa,
                 50.0 / 2 * 0.21, 1e-9);
   }
+  // The fat's shear and bulk moduli as set; the tissues keep their 1000 kPa.
+  HeartTissue tissue;
+  tissue.fat_mu_kPa = 4, tissue.fat_bulk_kPa = 20;
+  const HeartSolid h = heart_solid(test::coarse_model(), tissue);
+  const RegionMaterial& fat = h.problem.materials.at(data::kEpicardialFat);
+  EXPECT_NEAR(fat.law->evaluate(C, R).energy_kPa, 4.0 / 2 * 0.21, 1e-9);
+  EXPECT_EQ(fat.bulk_modulus_kPa, 20);
+  EXPECT_EQ(h.problem.materials.at(data::kLvMyocardium).bulk_modulus_kPa, 1000);
 }
 
 // The tapered pericardial springs: each band's faces lie at their band's height between the
