@@ -572,7 +572,6 @@ NewtonReport SolidSolver::newton(const EvaluationFunction& eval, const VolumeCou
               },
               du, dp);
           rescued = converged;
-          rep.rescues += rescued;
         }
         if (!stale && !rescued) {
           factorize(with_tangent(ev));
@@ -732,12 +731,11 @@ int SolidSolver::preconditioned_solve(const SparseMatrix& K, const Eigen::Vector
 }
 
 void SolidSolver::factorize(const SparseMatrix& K) {
-  const auto t0 = Clock::now();
-  factorize_tangent(K);
-  factorization_seconds_ += seconds_since(t0);
-}
-
-void SolidSolver::factorize_tangent(const SparseMatrix& K) {
+  struct Timed { // adds the wall time to the total on every return
+    double& total;
+    Clock::time_point t0 = Clock::now();
+    ~Timed() { total += seconds_since(t0); }
+  } timed{factorization_seconds_};
   factorized_ = false;
   ++factorizations_done_;
   use_cholmod_ = false;

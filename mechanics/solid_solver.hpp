@@ -58,7 +58,6 @@ struct NewtonOptions {
 struct NewtonReport {
   bool converged = false;
   int iterations = 0, factorizations = 0, krylov_iterations = 0;
-  int rescues = 0; // stale factorizations kept by a GMRES step (rescue_krylov_iterations)
   double residual_norm = 0;
   std::string failure; // why it stopped, when not converged
   double assembly_seconds = 0, solve_seconds = 0;
@@ -234,7 +233,6 @@ private:
   bool factorized_ = false, use_cholmod_ = false, refactorize_ = false;
   int krylov_iterations_since_factorization_ = 0; // GMRES modes
   void factorize(const SparseMatrix& K);
-  void factorize_tangent(const SparseMatrix& K); // the work of factorize, which times it
   long factorizations_done_ = 0;
   double factorization_seconds_ = 0;
   Eigen::MatrixXd border_;         // K^-1 (-dR/dp) of a volume coupling, for the factorization
