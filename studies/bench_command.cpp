@@ -264,7 +264,7 @@ void bench_land(int problem, int steps, const std::string& linear_solver, RunFol
 void bench_heart_mech(const Config& cfg, const std::string& linear_solver, RunFolder& run,
                       bool quiet) {
   const data::HeartModel model = cached_model(cfg, quiet);
-  HeartSolid h = heart_solid(model);
+  HeartSolid h = heart_solid(model, heart_tissue(cfg));
   NewtonOptions newton;
   newton.linear_solver =
       linear_solver.empty() ? cfg.get_string("mech.linear_solver") : linear_solver;

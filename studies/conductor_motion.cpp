@@ -2,6 +2,8 @@
 
 #include "data/model_labels.hpp"
 
+#include <set>
+
 namespace beatfield {
 
 namespace {
@@ -17,8 +19,11 @@ ConductorMotionMap::ConductorMotionMap(const data::HeartModel& model,
   const TetMesh& c = model.conductor;
   std::vector<char> myocardium(c.num_points(), 0), passive(c.num_points(), 0);
   for (int i : model.ep_to_conductor) myocardium[i] = 1;
+  // The passive tissue the solid holds (the fat may be left out of it).
+  const std::set<int> solved(solid.labels.begin(), solid.labels.end());
   for (int e = 0; e < c.num_cells(); ++e)
-    if (c.labels[e] == data::kValvePlane || c.labels[e] == data::kEpicardialFat)
+    if ((c.labels[e] == data::kValvePlane || c.labels[e] == data::kEpicardialFat) &&
+        solved.count(c.labels[e]))
       for (int k = 0; k < 4; ++k) passive[c.cells(k, e)] = 1;
   const mechanics::PointLocator locator(solid);
   for (int i = 0; i < c.num_points(); ++i) {

@@ -12,9 +12,9 @@ namespace beatfield {
 // The conductor's heart moved with the solid: the myocardium by the displacement at the EP nodes
 // through the P2 shape functions, fibre and sheet pushed forward with F there (the sheet is made
 // orthogonal to the fibre where the conductivity tensors are built); the passive tissue the solid
-// also solves (valve plane, epicardial fat) by the P2 displacement where its conductor nodes lie
-// in the solid. Input of MovingTorsoForward::move, the same for a dynamic frame and for a static
-// variant's frame.
+// also solves (valve plane, the epicardial fat unless left out) by the P2 displacement where its
+// conductor nodes lie in the solid. Input of MovingTorsoForward::move, the same for a dynamic frame
+// and for a static variant's frame.
 struct ConductorMotion {
   Eigen::Matrix3Xd displacement_mm; // 3 x conductor nodes (zero where not from_solid)
   std::vector<char> from_solid;     // per conductor node: displacement given by the solid

@@ -168,15 +168,7 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   ep::MonodomainSolver& ep = heart.solver();
   run.set_metric("fast_endocardial_cells", heart.fast_endocardial_cells());
 
-  HeartTissue tissue;
-  tissue.myocardium_law = cfg.get_string("mech.myocardium_law");
-  tissue.myocardium_stiffness_scale = cfg.get_double("mech.myocardium_stiffness_scale");
-  tissue.valve_mu_kPa = cfg.get_double("mech.valve_mu_kPa");
-  tissue.fat_mu_kPa = cfg.get_double("mech.fat_mu_kPa");
-  tissue.fat_bulk_kPa = cfg.get_double("mech.fat_bulk_kPa");
-  tissue.active_sheet_fraction = cfg.get_double("mech.active_sheet_fraction");
-  tissue.active_normal_fraction = cfg.get_double("mech.active_normal_fraction");
-  HeartSolid h = heart_solid(model, tissue);
+  HeartSolid h = heart_solid(model, heart_tissue(cfg));
   const std::string pericardium = cfg.get_string("mech.pericardium");
   ContactCondition sac;
   sac.surface = {h.epicardium, "epicardium"};

@@ -1,5 +1,6 @@
 #include "studies/heart_mechanics.hpp"
 
+#include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/surface.hpp"
 #include "data/model_labels.hpp"
@@ -13,8 +14,9 @@
 namespace beatfield {
 namespace {
 
-bool is_solved(int label) {
-  return data::is_heart_solid(label) && label != data::kVesselWall;
+bool is_solved(int label, bool with_fat) {
+  return data::is_heart_solid(label) && label != data::kVesselWall &&
+         (with_fat || label != data::kEpicardialFat);
 }
 
 IndexMatrix renumbered(const IndexMatrix& ids, const std::vector<int>& new_of_old,
@@ -48,7 +50,7 @@ struct DisjointSets {
 // joined to the rest by an edge or a vertex only would hinge freely) that are the largest or
 // hold at least three vertices where a vessel joins them. Mesh_3 leaves a few such loose cells
 // of fat; without this their rigid motions make the tangent singular.
-std::vector<int> anchored_cells(const TetMesh& mesh) {
+std::vector<int> anchored_cells(const TetMesh& mesh, bool with_fat) {
   std::vector<int> cells;
   DisjointSets sets(mesh.num_cells());
   std::vector<char> held(mesh.num_points(), 0);
@@ -57,7 +59,7 @@ std::vector<int> anchored_cells(const TetMesh& mesh) {
       for (int k = 0; k < 4; ++k) held[mesh.cells(k, c)] = 1;
   std::map<std::array<int, 3>, int> face_owner;
   for (int c = 0; c < mesh.num_cells(); ++c) {
-    if (!is_solved(mesh.labels[c])) continue;
+    if (!is_solved(mesh.labels[c], with_fat)) continue;
     for (int skip = 0; skip < 4; ++skip) {
       std::array<int, 3> f;
       for (int k = 0, j = 0; k < 4; ++k)
@@ -70,7 +72,7 @@ std::vector<int> anchored_cells(const TetMesh& mesh) {
   std::map<int, int> size;
   std::map<int, std::set<int>> held_vertices;
   for (int c = 0; c < mesh.num_cells(); ++c) {
-    if (!is_solved(mesh.labels[c])) continue;
+    if (!is_solved(mesh.labels[c], with_fat)) continue;
     ++size[sets.root(c)];
     for (int k = 0; k < 4; ++k)
       if (held[mesh.cells(k, c)]) held_vertices[sets.root(c)].insert(mesh.cells(k, c));
@@ -79,7 +81,7 @@ std::vector<int> anchored_cells(const TetMesh& mesh) {
   for (const auto& [r, n] : size)
     if (largest < 0 || n > size[largest]) largest = r;
   for (int c = 0; c < mesh.num_cells(); ++c)
-    if (is_solved(mesh.labels[c]) &&
+    if (is_solved(mesh.labels[c], with_fat) &&
         (sets.root(c) == largest || held_vertices[sets.root(c)].size() >= 3))
       cells.push_back(c);
   return cells;
@@ -110,13 +112,26 @@ std::vector<char> arterial_joins(const IndexMatrix& joins, const std::vector<int
 
 } // namespace
 
+HeartTissue heart_tissue(const Config& cfg) {
+  HeartTissue tissue;
+  tissue.myocardium_law = cfg.get_string("mech.myocardium_law");
+  tissue.myocardium_stiffness_scale = cfg.get_double("mech.myocardium_stiffness_scale");
+  tissue.valve_mu_kPa = cfg.get_double("mech.valve_mu_kPa");
+  tissue.fat_mu_kPa = cfg.get_double("mech.fat_mu_kPa");
+  tissue.fat_bulk_kPa = cfg.get_double("mech.fat_bulk_kPa");
+  tissue.fat_in_solid = cfg.get_string("mech.epicardial_fat") == "solid";
+  tissue.active_sheet_fraction = cfg.get_double("mech.active_sheet_fraction");
+  tissue.active_normal_fraction = cfg.get_double("mech.active_normal_fraction");
+  return tissue;
+}
+
 HeartSolid heart_solid(const data::HeartModel& model, const HeartTissue& tissue) {
   using C = mechanics::ClosedLoopCirculation;
   HeartSolid h;
   SolidProblem& p = h.problem;
   const TetMesh& full = model.mechanics;
   if (full.order() != 2) throw Error("heart mechanics: the model's mechanics mesh is not P2");
-  const std::vector<int> cells = anchored_cells(full);
+  const std::vector<int> cells = anchored_cells(full, tissue.fat_in_solid);
   p.mesh = submesh(full, cells, &h.model_node);
   std::vector<char> solved(full.num_cells(), 0);
   for (int c : cells) solved[c] = 1;
@@ -137,7 +152,8 @@ HeartSolid heart_solid(const data::HeartModel& model, const HeartTissue& tissue)
     p.materials[l] = {myocardium, 1000, 1.06, tissue.active_sheet_fraction,
                       tissue.active_normal_fraction};
   p.materials[data::kValvePlane] = {neo(tissue.valve_mu_kPa), 1000};
-  p.materials[data::kEpicardialFat] = {neo(tissue.fat_mu_kPa), tissue.fat_bulk_kPa};
+  if (tissue.fat_in_solid)
+    p.materials[data::kEpicardialFat] = {neo(tissue.fat_mu_kPa), tissue.fat_bulk_kPa};
   const Eigen::Matrix3Xd f = p.mesh.cell_data.at("fibre"), s = p.mesh.cell_data.at("sheet"),
                          n = p.mesh.cell_data.at("normal");
   p.frame = [f, s, n](int cell, const Eigen::Vector3d&) {
@@ -189,9 +205,14 @@ HeartSolid heart_solid(const data::HeartModel& model, const HeartTissue& tissue)
     // Interfaces are owned by the smaller label: the tissue's, or the vessel's against the fat.
     if (faces.neighbour_label[f] == data::kVesselWall && solved[faces.owner_cell[f]])
       outward_joins.push_back(f);
-    else if (faces.owner_label[f] == data::kVesselWall && is_solved(faces.neighbour_label[f]) &&
-             in_solid(f))
+    else if (faces.owner_label[f] == data::kVesselWall &&
+             is_solved(faces.neighbour_label[f], tissue.fat_in_solid) && in_solid(f))
       inward_joins.push_back(f);
+    // Without the fat, the tissue's faces against it are epicardium too (the fat's owned by the
+    // tissue, the smaller label).
+    if (!tissue.fat_in_solid && faces.neighbour_label[f] == data::kEpicardialFat &&
+        solved[faces.owner_cell[f]])
+      epi_faces.push_back(f);
     if (faces.neighbour_label[f] != -1) continue;
     const int o = faces.owner_label[f];
     if (o == data::kSurroundingTissue && all_on(on_sac, f))

@@ -1,4 +1,5 @@
 #pragma once
+#include "core/config.hpp"
 #include "data/heart_model.hpp"
 #include "mechanics/cavity_coupling.hpp"
 #include "mechanics/solid_problem.hpp"
@@ -17,6 +18,9 @@ struct HeartTissue {
   double valve_mu_kPa = 50;              // valve plane and annulus
   double fat_mu_kPa = 2;                 // epicardial fat
   double fat_bulk_kPa = 1000; // its bulk modulus (the tissues' 1000: nearly incompressible)
+  // Without the fat the solid is the myocardium and valve plane; its epicardium then includes
+  // the faces under the fat (the conductor's fat follows by harmonic extension).
+  bool fat_in_solid = true;
   double active_sheet_fraction = 0, active_normal_fraction = 0;
 };
 
@@ -42,6 +46,8 @@ struct HeartSolid {
   std::vector<char> arterial_join;
 };
 HeartSolid heart_solid(const data::HeartModel& model, const HeartTissue& tissue = {});
+// The tissue of a study's mech.* settings.
+HeartTissue heart_tissue(const Config& cfg);
 
 // Mean height above the apex of the solid's valve-plane vertices.
 double valve_plane_height_mm(const HeartSolid& h, const data::HeartModel& model);

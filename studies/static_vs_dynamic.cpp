@@ -255,7 +255,7 @@ void run_static_vs_dynamic(const Config& cfg, RunFolder& run, bool quiet,
     RunFolder::Stage stage(run, "model");
     model = cached_model(cfg, quiet);
   }
-  const HeartSolid solid = heart_solid(model);
+  const HeartSolid solid = heart_solid(model, heart_tissue(cfg));
   const ElectromechanicalMapping mapping(model.ep, solid.problem.mesh, Eigen::Matrix3Xd(3, 0), 0);
   const ConductorMotionMap motion(model, mapping, solid.problem.mesh,
                                   cfg.get_string("forward.passive_tissue_motion") == "solid");

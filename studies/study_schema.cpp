@@ -274,6 +274,11 @@ const Schema& study_schema() {
     s.add(number_setting("mech.fat_bulk_kPa", 1000.0, "kPa", 1e-3, 1e6,
                          "bulk modulus of the epicardial fat (the tissues' 1000 kPa: nearly "
                          "incompressible)"));
+    s.add(choice_setting("mech.epicardial_fat", "solid", {"solid", "conductor"},
+                         "the epicardial fat: solved with the heart (neo-Hookean, "
+                         "mech.fat_mu_kPa), or left out of the solid, so that the pericardial "
+                         "springs act on the myocardium beneath it and the conductor's fat follows "
+                         "the harmonic extension of the myocardium's motion"));
     s.add(number_setting("mech.output_every_ms", 5.0, "ms", 0.01, 1e5,
                          "interval of the deforming-heart frames"));
     for (const char* v : {"enddiastatic", "enddiastolic", "endsystolic"})

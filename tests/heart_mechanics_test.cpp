@@ -1,11 +1,14 @@
 // The built-in heart's solid: materials everywhere, the four cavities closed by lids agreeing
 // with the model's own cavity volumes, and pressure surfaces facing the blood.
+#include "core/surface.hpp"
 #include "data/model_labels.hpp"
 #include "mechanics/cavity_volume.hpp"
 #include "studies/heart_mechanics.hpp"
 
 #include "test_helpers.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <gtest/gtest.h>
@@ -199,6 +202,108 @@ TEST(HeartMechanics, TissuesTakeTheChosenPassiveLawsAndModuli) {
   EXPECT_NEAR(fat.law->evaluate(C, R).energy_kPa, 4.0 / 2 * 0.21, 1e-9);
   EXPECT_EQ(fat.bulk_modulus_kPa, 20);
   EXPECT_EQ(h.problem.materials.at(data::kLvMyocardium).bulk_modulus_kPa, 1000);
+}
+
+// Without the fat: the solid keeps every myocardium and valve-plane cell of the model (no piece
+// of it hangs on the fat alone), and its boundary is loaded everywhere as with the fat: each face
+// the tissue shared with the fat is epicardium, facing out of its cell, and the boundary area
+// that is neither a pressure surface, epicardium nor a vessel join stays as small as with fat.
+TEST(HeartMechanics, WithoutTheFatTheEpicardiumIsTheTissueBeneathIt) {
+  const data::HeartModel& model = test::coarse_model();
+  HeartTissue tissue;
+  tissue.fat_in_solid = false;
+  const HeartSolid lean = heart_solid(model, tissue), full = heart_solid(model);
+  const TetMesh& all = model.mechanics;
+  std::map<int, int> model_cells, solid_cells;
+  for (int l : all.labels) ++model_cells[l];
+  for (int l : lean.problem.mesh.labels) ++solid_cells[l];
+  EXPECT_EQ(solid_cells.count(data::kEpicardialFat), 0u);
+  EXPECT_FALSE(lean.problem.materials.count(data::kEpicardialFat));
+  for (int l = data::kLvMyocardium; l <= data::kValvePlane; ++l)
+    EXPECT_EQ(solid_cells[l], model_cells[l]) << "label " << l;
+
+  using Face = std::array<int, 3>;
+  auto key = [](int a, int b, int c) {
+    Face f = {a, b, c};
+    std::sort(f.begin(), f.end());
+    return f;
+  };
+  // Model faces between the tissue (1-5) and the fat, in the lean solid's numbering.
+  std::map<Face, std::pair<int, int>> labels_of_face; // labels of the cells either side
+  for (int c = 0; c < all.num_cells(); ++c)
+    for (int skip = 0; skip < 4; ++skip) {
+      int v[3], j = 0;
+      for (int k = 0; k < 4; ++k)
+        if (k != skip) v[j++] = all.cells(k, c);
+      auto [it, inserted] = labels_of_face.try_emplace(key(v[0], v[1], v[2]), all.labels[c], -1);
+      if (!inserted) it->second.second = all.labels[c];
+    }
+  std::vector<int> lean_of_model(all.num_points(), -1);
+  for (size_t i = 0; i < lean.model_node.size(); ++i) lean_of_model[lean.model_node[i]] = int(i);
+  std::set<Face> under_fat;
+  for (const auto& [f, l] : labels_of_face) {
+    const auto [a, b] = std::minmax(l.first, l.second);
+    if (a >= data::kLvMyocardium && a <= data::kValvePlane && b == data::kEpicardialFat)
+      under_fat.insert(key(lean_of_model[f[0]], lean_of_model[f[1]], lean_of_model[f[2]]));
+  }
+  ASSERT_GT(under_fat.size(), 500u);
+  std::set<Face> epi;
+  for (Eigen::Index j = 0; j < lean.epicardium.cols(); ++j)
+    epi.insert(key(lean.epicardium(0, j), lean.epicardium(1, j), lean.epicardium(2, j)));
+  int covered = 0;
+  for (const Face& f : under_fat) covered += epi.count(f);
+  EXPECT_EQ(covered, int(under_fat.size()));
+  const TetMesh& m = lean.problem.mesh;
+  std::map<Face, int> cell_of_face;
+  for (int c = 0; c < m.num_cells(); ++c)
+    for (int skip = 0; skip < 4; ++skip) {
+      int v[3], j = 0;
+      for (int k = 0; k < 4; ++k)
+        if (k != skip) v[j++] = m.cells(k, c);
+      cell_of_face[key(v[0], v[1], v[2])] = c;
+    }
+  int outward = 0;
+  for (Eigen::Index j = 0; j < lean.epicardium.cols(); ++j) {
+    const Eigen::Vector3d a = m.points.col(lean.epicardium(0, j)),
+                          b = m.points.col(lean.epicardium(1, j)),
+                          c = m.points.col(lean.epicardium(2, j));
+    const int cell =
+        cell_of_face.at(key(lean.epicardium(0, j), lean.epicardium(1, j), lean.epicardium(2, j)));
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 4; ++k) centre += m.points.col(m.cells(k, cell)) / 4;
+    outward += ((a + b + c) / 3 - centre).dot((b - a).cross(c - a)) > 0;
+  }
+  EXPECT_EQ(outward, lean.epicardium.cols());
+
+  // Boundary area by condition, flat triangles through the vertices.
+  auto uncovered_fraction = [&](const HeartSolid& h) {
+    const Eigen::Matrix3Xd& X = h.problem.mesh.points;
+    auto area = [&](int a, int b, int c) {
+      return 0.5 * (X.col(b) - X.col(a)).cross(X.col(c) - X.col(a)).norm();
+    };
+    std::set<Face> loaded;
+    auto add = [&](const IndexMatrix& t) {
+      for (Eigen::Index j = 0; j < t.cols(); ++j) loaded.insert(key(t(0, j), t(1, j), t(2, j)));
+    };
+    for (const auto& s : h.problem.pressure_surfaces) add(s.triangles);
+    add(h.epicardium), add(h.vessel_joins);
+    const LabelledFaces faces = extract_labelled_faces(h.problem.mesh);
+    double total = 0, bare = 0;
+    for (int f = 0; f < faces.size(); ++f) {
+      if (faces.neighbour_label[f] != -1) continue;
+      const auto& t = faces.triangles;
+      const double a = area(t(0, f), t(1, f), t(2, f));
+      total += a;
+      if (!loaded.count(key(t(0, f), t(1, f), t(2, f)))) bare += a;
+    }
+    return bare / total;
+  };
+  const double bare_lean = uncovered_fraction(lean), bare_full = uncovered_fraction(full);
+  std::printf("boundary area under no condition: %.4f without the fat, %.4f with it\n", bare_lean,
+              bare_full);
+  EXPECT_LT(bare_lean, bare_full + 0.01);
+  const SolidSolver solver(lean.problem);
+  EXPECT_LT(solver.num_dofs(), 4 * full.problem.mesh.num_points());
 }
 
 // The tapered pericardial springs: each band's faces lie at their band's height between the
