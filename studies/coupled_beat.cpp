@@ -72,6 +72,7 @@ public:
     untangled_nodes_ = std::max(untangled_nodes_, c.untangle.nodes_changed);
     untangle_change_mm_ = std::max(untangle_change_mm_, c.untangle.max_change_mm);
     flat_cells_ = std::max(flat_cells_, c.untangle.flat_cells_left);
+    sac_held_nodes_ = std::max(sac_held_nodes_, c.sac_held_nodes);
     unfolded_frames_ += c.unfold.attempts > 0;
     unfold_nodes_ = std::max(unfold_nodes_, c.unfold.nodes_changed);
     unfold_change_mm_ = std::max(unfold_change_mm_, c.unfold.max_change_mm);
@@ -110,6 +111,7 @@ public:
                       static_cast<double>(solve_iterations_) / leads_.mV.rows()},
                      {"forward_solve_iterations_max", solve_iterations_max_},
                      {"unfolded_frames", unfolded_frames_},
+                     {"sac_held_nodes_max", sac_held_nodes_},
                      {"unfold_nodes_max", unfold_nodes_},
                      {"unfold_max_change_mm", unfold_change_mm_},
                      {"lead_II_max_mV", leads_.mV.col(1).maxCoeff()}});
@@ -134,6 +136,7 @@ private:
   int unfolded_frames_ = 0;     // frames whose heart surface folded across the layer
   int unfold_nodes_ = 0;        // most nodes smoothed in one frame
   double unfold_change_mm_ = 0; // largest displacement change by the unfolding
+  int sac_held_nodes_ = 0;      // most passive surface nodes held off the sac in a frame
 };
 
 // The 0D state the beat starts from: the elastance loop's periodic state where its atria start

@@ -3,12 +3,16 @@
 #include "core/error.hpp"
 #include "core/harmonic_extension.hpp"
 #include "core/stopwatch.hpp"
+#include "core/surface.hpp"
 #include "data/model_labels.hpp"
 
 #include <optional>
 
 namespace beatfield {
 namespace {
+
+// Extension passes that hold passive surface nodes off the sac; the last is kept as it is.
+constexpr int kSacPasses = 3;
 
 torso::LayerRemeshOptions layer_options(const Config& cfg) {
   torso::LayerRemeshOptions o;
@@ -41,9 +45,42 @@ MovingTorsoForward::MovingTorsoForward(const data::HeartModel& model, const Conf
     }
   passive_ = submesh(
       m, [](int l) { return data::is_heart(l) && !data::is_myocardium(l); }, &passive_node_);
+  facing_sac(config.get_double("forward.sac_clearance_mm"));
   forward_ = std::make_unique<TorsoForward>(model, *conductor_, model.ep_to_conductor, config,
                                             ventricles, atria);
   body_ = forward_->body().renumbered(remesher_.node_index());
+}
+
+void MovingTorsoForward::facing_sac(double clearance_mm) {
+  if (clearance_mm <= 0 || passive_.num_points() == 0) return;
+  const TetMesh& m = model_.conductor;
+  const LabelledFaces faces = extract_labelled_faces(m);
+  std::vector<Eigen::Index> wall; // the layer's faces against the fixed tissue around it
+  std::vector<char> facing(m.num_points(), 0);
+  for (int f = 0; f < faces.size(); ++f) {
+    const int o = faces.owner_label[f], n = faces.neighbour_label[f];
+    if (o == data::kPericardialLayer && n >= 0 && !data::is_heart(n)) wall.push_back(f);
+    if (data::is_heart(o) && n == data::kPericardialLayer)
+      for (int k = 0; k < 3; ++k) facing[faces.triangles(k, f)] = 1;
+  }
+  if (wall.empty()) return;
+  ContactCondition c;
+  c.surface.triangles.resize(6, 0);
+  c.obstacle_points_mm = m.points;
+  // Faces point out of their owner, the layer: reversed, into it.
+  c.obstacle_triangles = faces.triangles(Eigen::all, wall).colwise().reverse();
+  sac_ = std::make_unique<ContactObstacle>(c, m.points);
+  for (int i = 0; i < passive_.num_points(); ++i) {
+    if (!facing[passive_node_[i]] || myocardium_node_[passive_node_[i]]) continue;
+    Eigen::Vector3d at, normal;
+    const Eigen::Vector3d x = passive_.points.col(i);
+    sac_->closest(x, at, normal);
+    const double gap = (x - at).dot(normal);
+    // Nodes nearer than half the clearance are where vessels leave the cavity: not held.
+    if (gap < 0.5 * clearance_mm) continue;
+    facing_sac_.push_back(i);
+    held_gap_mm_.push_back(std::min(clearance_mm, gap));
+  }
 }
 
 void MovingTorsoForward::move(const Eigen::Matrix3Xd& u, const FieldMap* fibre_frame,
@@ -57,20 +94,40 @@ void MovingTorsoForward::move(const Eigen::Matrix3Xd& u, const FieldMap* fibre_f
   Eigen::Matrix3Xd d = Eigen::Matrix3Xd::Zero(3, m.num_points());
   for (int i = 0; i < m.num_points(); ++i)
     if (known[i] && heart_node_[i]) d.col(i) = u.col(i);
+  cost_ = {};
   if (passive_.num_points() > 0) {
     std::vector<int> fixed_nodes;
+    std::vector<Eigen::Vector3d> values;
+    std::vector<char> fixed(passive_.num_points(), 0);
     for (int i = 0; i < passive_.num_points(); ++i)
-      if (known[passive_node_[i]]) fixed_nodes.push_back(i);
-    Eigen::MatrixXd fixed(3, static_cast<Eigen::Index>(fixed_nodes.size()));
-    for (size_t k = 0; k < fixed_nodes.size(); ++k)
-      fixed.col(static_cast<Eigen::Index>(k)) = u.col(passive_node_[fixed_nodes[k]]);
-    if (!extension_ || extension_->fixed_nodes() != fixed_nodes)
-      extension_ = std::make_unique<HarmonicExtension>(passive_, fixed_nodes);
-    const Eigen::MatrixXd up = extension_->apply(fixed);
-    for (int i = 0; i < passive_.num_points(); ++i)
-      if (!known[passive_node_[i]]) d.col(passive_node_[i]) = up.col(i);
+      if (known[passive_node_[i]])
+        fixed_nodes.push_back(i), values.push_back(u.col(passive_node_[i])), fixed[i] = 1;
+    // Passes of the extension, each holding the surface nodes it brought too near the sac.
+    for (int pass = 0;; ++pass) {
+      Eigen::MatrixXd given(3, static_cast<Eigen::Index>(fixed_nodes.size()));
+      for (size_t k = 0; k < values.size(); ++k)
+        given.col(static_cast<Eigen::Index>(k)) = values[k];
+      if (!extension_ || extension_->fixed_nodes() != fixed_nodes)
+        extension_ = std::make_unique<HarmonicExtension>(passive_, fixed_nodes);
+      const Eigen::MatrixXd up = extension_->apply(given);
+      int held = 0;
+      for (size_t k = 0; k < facing_sac_.size() && pass < kSacPasses; ++k) {
+        const int i = facing_sac_[k];
+        if (fixed[i]) continue;
+        const Eigen::Vector3d x = passive_.points.col(i) + up.col(i);
+        Eigen::Vector3d at, normal;
+        sac_->closest(x, at, normal);
+        if ((x - at).dot(normal) >= held_gap_mm_[k]) continue;
+        fixed_nodes.push_back(i), fixed[i] = 1, ++held;
+        values.push_back(at + held_gap_mm_[k] * normal - passive_.points.col(i));
+      }
+      cost_.sac_held_nodes += held;
+      if (held > 0) continue;
+      for (int i = 0; i < passive_.num_points(); ++i)
+        if (!known[passive_node_[i]]) d.col(passive_node_[i]) = up.col(i);
+      break;
+    }
   }
-  cost_ = {};
   cost_.untangle = untangle_displacement(m, remesher_.kept_cells(), heart_node_, d);
   cost_.move_s = seconds_since(start);
   // The new conductor and its solver are built before the current ones are replaced: on failure

@@ -1,6 +1,7 @@
 #pragma once
 #include "core/harmonic_extension.hpp"
 #include "core/untangle.hpp"
+#include "mechanics/pericardial_contact.hpp"
 #include "studies/conductor_motion.hpp"
 #include "studies/torso_forward.hpp"
 #include "torso/layer_remesher.hpp"
@@ -17,7 +18,9 @@ namespace beatfield {
 // (torso::LayerRemesher), and the conductor is assembled and factorized anew. With
 // `forward.layer_update = keep` the last remeshed layer is carried along while its tets stay
 // valid (above `forward.layer_min_dihedral_deg`, none inverted, no crossing): no TetGen, and
-// the sparsity and symbolic factorization are kept.
+// the sparsity and symbolic factorization are kept. Passive heart tissue that the extension would
+// bring nearer the cavity wall than `forward.sac_clearance_mm` slides on it at that distance
+// instead (frictionless: the pericardium holds the fat in while the base descends).
 class MovingTorsoForward {
 public:
   MovingTorsoForward(const data::HeartModel& model, const Config& config,
@@ -29,6 +32,7 @@ public:
     bool layer_kept = false;                      // the last layer carried along, not remeshed
     UntangleReport untangle;                      // flipped slivers repaired in the moved heart
     torso::UnfoldReport unfold;                   // folds of its surface across the layer
+    int sac_held_nodes = 0;                       // passive surface nodes held off the sac
     torso::LayerRemeshReport layer;
   };
   // `displacement_mm` (3 x conductor nodes) is read at the nodes marked in `given` (by default
@@ -53,6 +57,7 @@ public:
   const SurfaceMesh& body_surface() const { return forward_->body_surface(); }
 
 private:
+  void facing_sac(double clearance_mm); // sets sac_, facing_sac_ and held_gap_mm_
   const data::HeartModel& model_;
   Config config_;
   BidomainConductivity ventricles_;
@@ -65,7 +70,12 @@ private:
   std::vector<char> heart_node_;      // of heart cells: the nodes that move
   TetMesh passive_;                   // the rest of the heart, with its conductor nodes
   std::vector<int> passive_node_;     // passive_ node -> conductor node
-  std::unique_ptr<HarmonicExtension> extension_; // over passive_, factorized once
+  std::unique_ptr<HarmonicExtension> extension_; // over passive_, refactorized when its set changes
+  // The cavity wall (pointing into the layer) and the passive_ nodes across the layer from it,
+  // each with the gap it is held to: the clearance, or its imaged gap where that is smaller.
+  std::unique_ptr<ContactObstacle> sac_;
+  std::vector<int> facing_sac_;
+  std::vector<double> held_gap_mm_;
   std::unique_ptr<TetMesh> conductor_;
   std::unique_ptr<TorsoForward> forward_;
   BodySurface body_; // in the remeshed conductors' numbering: the torso does not move

@@ -290,6 +290,11 @@ const Schema& study_schema() {
                          "extension of the myocardium's motion, or the solid's own P2 "
                          "displacement (exact, but it carries the coarse solid's crumpling of "
                          "the fat into the conductor's surface)"));
+    s.add(number_setting("forward.sac_clearance_mm", 1.0, "mm", 0, 20,
+                         "moving heart: passive heart tissue (fat, valves, vessel stubs) that the "
+                         "harmonic extension would bring nearer the cavity wall than this (or "
+                         "than its imaged gap where that is smaller) slides on the wall at that "
+                         "distance, frictionless, as the pericardium holds the fat in; 0: off"));
     s.add(number_setting("forward.layer_min_dihedral_deg", 0.3, "deg", 0, 30,
                          "moving heart: a remeshed or carried pericardial layer with a smaller "
                          "dihedral angle is rejected (the surfaces are kept, so their triangles "

@@ -3,10 +3,15 @@
 // with the model's own conductor within the discretisation error of the layer. Moved rigidly by
 // 2 mm, the leads change, and they change back when the heart returns; the layer carried along
 // (not remeshed) gives the leads of a remesh.
+#include "core/error.hpp"
+#include "core/surface.hpp"
+#include "data/model_labels.hpp"
+#include "mechanics/pericardial_contact.hpp"
 #include "studies/moving_torso_forward.hpp"
 #include "studies/study_schema.hpp"
 #include "test_helpers.hpp"
 
+#include <algorithm>
 #include <gtest/gtest.h>
 
 namespace beatfield {
@@ -17,7 +22,9 @@ TEST(MovingTorsoForward, RemeshedUnmovedConductorGivesTheModelsLeads) {
   const Config cfg = Config::resolve(study_schema(), "", {});
   const BidomainConductivity sigma = bidomain_from_monodomain(0.5, 0.3);
   const TorsoForward fixed(model, cfg, sigma);
-  MovingTorsoForward moving(model, cfg, sigma);
+  // Rigid motions: the passive tissue is not held off the sac, which would bend them.
+  const Config rigid = Config::resolve(study_schema(), "", {"forward.sac_clearance_mm=0"});
+  MovingTorsoForward moving(model, rigid, sigma);
   // A source with a clear dipole: depolarised base, resting apex.
   Eigen::VectorXd vm(model.ep.num_points());
   for (int i = 0; i < vm.size(); ++i)
@@ -49,15 +56,84 @@ TEST(MovingTorsoForward, RemeshedUnmovedConductorGivesTheModelsLeads) {
   const auto shifted = moving.solve(vm).electrodes_mV;
   // The carried layer and a new mesh of the same geometry agree within the layer's
   // discretisation error (as above), and the factorization updated in place equals a new one.
-  const Config remeshing = Config::resolve(study_schema(), "", {"forward.layer_update=remesh"});
+  const Config remeshing = Config::resolve(
+      study_schema(), "", {"forward.layer_update=remesh", "forward.sac_clearance_mm=0"});
   MovingTorsoForward fresh(model, remeshing, sigma);
   fresh.move(shift);
   EXPECT_FALSE(fresh.last_cost().layer_kept);
   EXPECT_LT((fresh.solve(vm).electrodes_mV - shifted).cwiseAbs().maxCoeff(), 0.01 * scale);
-  const TorsoForward rebuilt(model, moving.conductor(), moving.ep_to_conductor(), cfg, sigma);
+  const TorsoForward rebuilt(model, moving.conductor(), moving.ep_to_conductor(), rigid, sigma);
   EXPECT_LT((rebuilt.solve(vm).electrodes_mV - shifted).cwiseAbs().maxCoeff(), 1e-9 * scale);
   moving.move(Eigen::Matrix3Xd::Zero(3, model.conductor.num_points()));
   EXPECT_LT((moving.solve(vm).electrodes_mV - reference).cwiseAbs().maxCoeff(), 0.01 * scale);
+}
+
+// Per node on the heart's side of the pericardial layer and not in the myocardium: its gap (mm)
+// to the cavity wall across the layer (the closest wall point along that triangle's normal into
+// the layer), on conductor m.
+std::vector<double> passive_gaps_mm(const TetMesh& m) {
+  const LabelledFaces faces = extract_labelled_faces(m);
+  std::vector<Eigen::Index> wall;
+  std::vector<char> facing(m.num_points(), 0), myocardium(m.num_points(), 0);
+  for (int c = 0; c < m.num_cells(); ++c)
+    for (int k = 0; k < 4; ++k) myocardium[m.cells(k, c)] |= data::is_myocardium(m.labels[c]);
+  for (int f = 0; f < faces.size(); ++f) {
+    const int o = faces.owner_label[f], n = faces.neighbour_label[f];
+    if (o == data::kPericardialLayer && n >= 0 && !data::is_heart(n)) wall.push_back(f);
+    if (data::is_heart(o) && n == data::kPericardialLayer)
+      for (int k = 0; k < 3; ++k) facing[faces.triangles(k, f)] = 1;
+  }
+  ContactCondition c;
+  c.surface.triangles.resize(6, 0);
+  c.obstacle_points_mm = m.points;
+  c.obstacle_triangles = faces.triangles(Eigen::all, wall).colwise().reverse();
+  const ContactObstacle sac(c, m.points);
+  std::vector<double> gaps;
+  for (int i = 0; i < m.num_points(); ++i) {
+    if (!facing[i] || myocardium[i]) continue;
+    Eigen::Vector3d at, normal;
+    sac.closest(m.points.col(i), at, normal);
+    gaps.push_back((m.points.col(i) - at).dot(normal));
+  }
+  return gaps;
+}
+
+// The heart shortens towards its apex, the base descending 4 mm (the apex still): the plain
+// harmonic extension carries the fat and vessel stubs with it, through the cavity wall where
+// the layer is thinner; held off
+// it at the clearance (1 mm, or a node's own imaged gap where smaller), they slide on it and
+// the layer remeshes. No passive node then lies nearer the wall than half the clearance except
+// those that did so in the image (where the vessels leave the cavity).
+TEST(MovingTorsoForward, PassiveTissueSlidesOnTheSacInsteadOfCrossingIt) {
+  const data::HeartModel& model = test::coarse_model();
+  const BidomainConductivity sigma = bidomain_from_monodomain(0.5, 0.3);
+  Eigen::Matrix3Xd shift = Eigen::Matrix3Xd::Zero(3, model.conductor.num_points());
+  double base = 0;
+  for (int i : model.ep_to_conductor)
+    base = std::max(base, model.height_above_apex_mm(model.conductor.points.col(i)));
+  for (int i = 0; i < shift.cols(); ++i)
+    shift.col(i) =
+        -4.0 *
+        std::clamp(model.height_above_apex_mm(model.conductor.points.col(i)) / base, 0.0, 1.0) *
+        model.long_axis; // mm
+  MovingTorsoForward plain(
+      model, Config::resolve(study_schema(), "", {"forward.sac_clearance_mm=0"}), sigma);
+  EXPECT_THROW(plain.move(shift), Error);
+  MovingTorsoForward sliding(model, Config::resolve(study_schema(), "", {}), sigma);
+  sliding.move(shift);
+  const std::vector<double> before = passive_gaps_mm(model.conductor),
+                            after = passive_gaps_mm(sliding.conductor());
+  ASSERT_EQ(before.size(), after.size());
+  auto nearer = [](const std::vector<double>& g, double limit) {
+    return std::count_if(g.begin(), g.end(), [limit](double x) { return x < limit; });
+  };
+  std::printf("%d passive nodes held; nearer than 0.5 mm: %d in the image, %d moved; smallest "
+              "gap %.3f mm in the image, %.3f moved\n",
+              sliding.last_cost().sac_held_nodes, int(nearer(before, 0.5)), int(nearer(after, 0.5)),
+              *std::min_element(before.begin(), before.end()),
+              *std::min_element(after.begin(), after.end()));
+  EXPECT_GT(sliding.last_cost().sac_held_nodes, 10);
+  EXPECT_LE(nearer(after, 0.5 - 1e-6), nearer(before, 0.5));
 }
 
 } // namespace
