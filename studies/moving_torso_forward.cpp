@@ -11,9 +11,6 @@
 namespace beatfield {
 namespace {
 
-// Extension passes that hold passive surface nodes off the sac; the last is kept as it is.
-constexpr int kSacPasses = 3;
-
 torso::LayerRemeshOptions layer_options(const Config& cfg) {
   torso::LayerRemeshOptions o;
   o.min_dihedral_deg = cfg.get_double("forward.layer_min_dihedral_deg");
@@ -107,9 +104,12 @@ void MovingTorsoForward::move(const Eigen::Matrix3Xd& u, const FieldMap* fibre_f
       Eigen::MatrixXd given(3, static_cast<Eigen::Index>(fixed_nodes.size()));
       for (size_t k = 0; k < values.size(); ++k)
         given.col(static_cast<Eigen::Index>(k)) = values[k];
-      if (!extension_ || extension_->fixed_nodes() != fixed_nodes)
-        extension_ = std::make_unique<HarmonicExtension>(passive_, fixed_nodes);
-      const Eigen::MatrixXd up = extension_->apply(given);
+      // Each pass's extension is kept: a frame that holds the same nodes as the one before
+      // reuses the factorizations (and so moves its heart to the same bits).
+      std::unique_ptr<HarmonicExtension>& extension = extensions_[static_cast<size_t>(pass)];
+      if (!extension || extension->fixed_nodes() != fixed_nodes)
+        extension = std::make_unique<HarmonicExtension>(passive_, fixed_nodes);
+      const Eigen::MatrixXd up = extension->apply(given);
       int held = 0;
       for (size_t k = 0; k < facing_sac_.size() && pass < kSacPasses; ++k) {
         const int i = facing_sac_[k];
@@ -117,9 +117,12 @@ void MovingTorsoForward::move(const Eigen::Matrix3Xd& u, const FieldMap* fibre_f
         const Eigen::Vector3d x = passive_.points.col(i) + up.col(i);
         Eigen::Vector3d at, normal;
         sac_->closest(x, at, normal);
-        if ((x - at).dot(normal) >= held_gap_mm_[k]) continue;
+        const double gap = (x - at).dot(normal);
+        if (gap >= held_gap_mm_[k]) continue;
+        // Pushed back along the wall's normal by the shortfall only: continuous in the motion
+        // (placing it at the closest point plus the gap jumps where that point is on an edge).
         fixed_nodes.push_back(i), fixed[i] = 1, ++held;
-        values.push_back(at + held_gap_mm_[k] * normal - passive_.points.col(i));
+        values.push_back(up.col(i) + (held_gap_mm_[k] - gap) * normal);
       }
       cost_.sac_held_nodes += held;
       if (held > 0) continue;

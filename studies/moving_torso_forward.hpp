@@ -7,6 +7,7 @@
 #include "torso/layer_remesher.hpp"
 #include "torso/layer_unfold.hpp"
 
+#include <array>
 #include <memory>
 
 namespace beatfield {
@@ -70,7 +71,10 @@ private:
   std::vector<char> heart_node_;      // of heart cells: the nodes that move
   TetMesh passive_;                   // the rest of the heart, with its conductor nodes
   std::vector<int> passive_node_;     // passive_ node -> conductor node
-  std::unique_ptr<HarmonicExtension> extension_; // over passive_, refactorized when its set changes
+  // Extension passes that hold passive surface nodes off the sac; the last is kept as it is.
+  static constexpr int kSacPasses = 3;
+  // Over passive_, one per pass (the first: the given nodes alone), kept for the next frame.
+  std::array<std::unique_ptr<HarmonicExtension>, kSacPasses + 1> extensions_;
   // The cavity wall (pointing into the layer) and the passive_ nodes across the layer from it,
   // each with the gap it is held to: the clearance, or its imaged gap where that is smaller.
   std::unique_ptr<ContactObstacle> sac_;

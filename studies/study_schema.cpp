@@ -242,10 +242,11 @@ const Schema& study_schema() {
                          "(the diastatic force is kept as a preload)"));
     s.add(number_setting("mech.robin_beat_scale", 1.0, "", 0, 1e3,
                          "the same for the pericardial Robin springs"));
-    s.add(number_setting("mech.tension_reference_stretch", 1.0, "", 0.5, 2,
+    s.add(number_setting("mech.tension_reference_stretch", 1.1, "", 0.5, 2,
                          "fibre stretch of the solid's reference as the tension models see it "
                          "(their 1 is the slack sarcomere; the unloaded reference lies only 10% "
-                         "below the imaged heart, docs/mechanics.md)"));
+                         "below the imaged heart; at 1 the coarse beat ejects 43%, "
+                         "docs/mechanics.md)"));
     s.add(number_setting("mech.ventricular_t_ref_kPa", 480.0, "kPa", 0, 1e4,
                          "reference tension of the ventricles' tension model (Land 2017: 120; "
                          "with it the coupled heart ejects about 9%, docs/mechanics.md)"));
@@ -274,11 +275,12 @@ const Schema& study_schema() {
     s.add(number_setting("mech.fat_bulk_kPa", 1000.0, "kPa", 1e-3, 1e6,
                          "bulk modulus of the epicardial fat (the tissues' 1000 kPa: nearly "
                          "incompressible)"));
-    s.add(choice_setting("mech.epicardial_fat", "solid", {"solid", "conductor"},
-                         "the epicardial fat: solved with the heart (neo-Hookean, "
-                         "mech.fat_mu_kPa), or left out of the solid, so that the pericardial "
+    s.add(choice_setting("mech.epicardial_fat", "conductor", {"conductor", "solid"},
+                         "the epicardial fat: left out of the solid, so that the pericardial "
                          "springs act on the myocardium beneath it and the conductor's fat follows "
-                         "the harmonic extension of the myocardium's motion"));
+                         "the harmonic extension of the myocardium's motion, or solved with the "
+                         "heart (neo-Hookean, mech.fat_mu_kPa; the soft P2 fat folds in "
+                         "contraction, docs/mechanics.md)"));
     s.add(number_setting("mech.output_every_ms", 5.0, "ms", 0.01, 1e5,
                          "interval of the deforming-heart frames"));
     for (const char* v : {"enddiastatic", "enddiastolic", "endsystolic"})

@@ -148,7 +148,7 @@ double smoothstep(double x, double w) {
 // one (340 ms) that of the whole T wave.
 void write_synthetic_dynamic_run(const std::filesystem::path& dir, const data::HeartModel& model,
                                  const Config& cfg) {
-  const HeartSolid solid = heart_solid(model);
+  const HeartSolid solid = heart_solid(model, heart_tissue(cfg));
   const ElectromechanicalMapping mapping(model.ep, solid.problem.mesh, Eigen::Matrix3Xd(3, 0), 0);
   // The study moves its static conductors the way the settings say; so does this run.
   const ConductorMotionMap motion(model, mapping, solid.problem.mesh,
@@ -262,6 +262,11 @@ TEST(StaticVsDynamic, StudyOnASyntheticDynamicRunComparesEachWaveWithItsOwnGeome
   EXPECT_DOUBLE_EQ(m["frame_endsystolic_ms"].get<double>(), 340);
   // mV: the dynamic leads went through leads.csv with 9 significant digits.
   auto csv = [](double mv) { return 2e-9 * std::max(1.0, std::abs(mv)); };
+  // The run moves its heart with harmonic extensions factorized at earlier frames, the variant
+  // with its own; the extension passes that hold the fat off the sac make the moved geometry
+  // depend on their round-off (both solved directly): 1e-8 of the value besides (measured:
+  // 2.1e-9 in V4; 2e-9 was met before the sac holding).
+  auto cg = [&csv](double mv) { return csv(mv) + 1e-8 * std::abs(mv); };
   double t_change = 0;
   for (const std::string& lead : ecg::kTwelveLeads) {
     for (const char* w : {"p", "qrs", "t"})
@@ -271,10 +276,11 @@ TEST(StaticVsDynamic, StudyOnASyntheticDynamicRunComparesEachWaveWithItsOwnGeome
     const double t_dyn = m["t_amp_" + lead + "_dynamic_mv"].get<double>();
     const double t_es = m["t_amp_" + lead + "_endsystolic_mv"].get<double>();
     // The end-systolic geometry is the dynamic one for the whole T wave, the end-diastatic one
-    // for the whole P wave: equal up to the 9 decimals (mV) of the dynamic run's leads.csv.
-    EXPECT_NEAR(t_es, t_dyn, csv(t_dyn)) << lead;
+    // for the whole P wave: equal up to the 9 decimals (mV) of the dynamic run's leads.csv (and
+    // the round-off above at end-systole).
+    EXPECT_NEAR(t_es, t_dyn, cg(t_dyn)) << lead;
     EXPECT_NEAR(m["t_amp_" + lead + "_endsystolic_pct"].get<double>(), 0,
-                100 * csv(t_dyn) / std::abs(t_dyn))
+                100 * cg(t_dyn) / std::abs(t_dyn))
         << lead;
     const double p_dyn = m["p_amp_" + lead + "_dynamic_mv"].get<double>();
     EXPECT_NEAR(m["p_amp_" + lead + "_enddiastatic_mv"].get<double>(), p_dyn, csv(p_dyn));
@@ -282,7 +288,7 @@ TEST(StaticVsDynamic, StudyOnASyntheticDynamicRunComparesEachWaveWithItsOwnGeome
     if (m["t_end_" + lead + "_dynamic_ms"].is_number())
       EXPECT_NEAR(m["t_end_" + lead + "_endsystolic_ms"].get<double>(),
                   m["t_end_" + lead + "_dynamic_ms"].get<double>(), 1e-4);
-    EXPECT_NEAR(m["rms_t_" + lead + "_endsystolic_mv"].get<double>(), 0, csv(t_dyn));
+    EXPECT_NEAR(m["rms_t_" + lead + "_endsystolic_mv"].get<double>(), 0, cg(t_dyn));
     t_change = std::max(t_change, std::abs(m["t_amp_" + lead + "_enddiastatic_pct"].get<double>()));
   }
   // The T wave on the uncontracted heart differs from the one on the contracted heart.
