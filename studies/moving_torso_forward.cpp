@@ -48,27 +48,34 @@ MovingTorsoForward::MovingTorsoForward(const data::HeartModel& model, const Conf
   body_ = forward_->body().renumbered(remesher_.node_index());
 }
 
-void MovingTorsoForward::facing_sac(double clearance_mm) {
-  if (clearance_mm <= 0 || passive_.num_points() == 0) return;
-  const TetMesh& m = model_.conductor;
+LayerSides layer_sides(const TetMesh& m) {
   const LabelledFaces faces = extract_labelled_faces(m);
+  LayerSides sides;
+  sides.heart_side.assign(m.num_points(), 0);
   std::vector<Eigen::Index> wall; // the layer's faces against the fixed tissue around it
-  std::vector<char> facing(m.num_points(), 0);
   for (int f = 0; f < faces.size(); ++f) {
     const int o = faces.owner_label[f], n = faces.neighbour_label[f];
     if (o == data::kPericardialLayer && n >= 0 && !data::is_heart(n)) wall.push_back(f);
     if (data::is_heart(o) && n == data::kPericardialLayer)
-      for (int k = 0; k < 3; ++k) facing[faces.triangles(k, f)] = 1;
+      for (int k = 0; k < 3; ++k) sides.heart_side[faces.triangles(k, f)] = 1;
   }
-  if (wall.empty()) return;
+  if (wall.empty()) return sides;
   ContactCondition c;
   c.surface.triangles.resize(6, 0);
   c.obstacle_points_mm = m.points;
   // Faces point out of their owner, the layer: reversed, into it.
   c.obstacle_triangles = faces.triangles(Eigen::all, wall).colwise().reverse();
-  sac_ = std::make_unique<ContactObstacle>(c, m.points);
+  sides.wall = std::make_unique<ContactObstacle>(c, m.points);
+  return sides;
+}
+
+void MovingTorsoForward::facing_sac(double clearance_mm) {
+  if (clearance_mm <= 0 || passive_.num_points() == 0) return;
+  LayerSides sides = layer_sides(model_.conductor);
+  if (!sides.wall) return;
+  sac_ = std::move(sides.wall);
   for (int i = 0; i < passive_.num_points(); ++i) {
-    if (!facing[passive_node_[i]] || myocardium_node_[passive_node_[i]]) continue;
+    if (!sides.heart_side[passive_node_[i]] || myocardium_node_[passive_node_[i]]) continue;
     Eigen::Vector3d at, normal;
     const Eigen::Vector3d x = passive_.points.col(i);
     sac_->closest(x, at, normal);

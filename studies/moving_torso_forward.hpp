@@ -22,6 +22,15 @@ namespace beatfield {
 // the sparsity and symbolic factorization are kept. Passive heart tissue that the extension would
 // bring nearer the cavity wall than `forward.sac_clearance_mm` slides on it at that distance
 // instead (frictionless: the pericardium holds the fat in while the base descends).
+// The two sides of conductor m's pericardial layer: the fixed wall around it as a contact
+// obstacle whose normals point into the layer (null when there is none), and per node whether
+// it lies on the heart's side.
+struct LayerSides {
+  std::unique_ptr<ContactObstacle> wall;
+  std::vector<char> heart_side;
+};
+LayerSides layer_sides(const TetMesh& m);
+
 class MovingTorsoForward {
 public:
   MovingTorsoForward(const data::HeartModel& model, const Config& config,

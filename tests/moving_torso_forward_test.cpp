@@ -4,9 +4,7 @@
 // 2 mm, the leads change, and they change back when the heart returns; the layer carried along
 // (not remeshed) gives the leads of a remesh.
 #include "core/error.hpp"
-#include "core/surface.hpp"
 #include "data/model_labels.hpp"
-#include "mechanics/pericardial_contact.hpp"
 #include "studies/moving_torso_forward.hpp"
 #include "studies/study_schema.hpp"
 #include "test_helpers.hpp"
@@ -72,27 +70,15 @@ TEST(MovingTorsoForward, RemeshedUnmovedConductorGivesTheModelsLeads) {
 // to the cavity wall across the layer (the closest wall point along that triangle's normal into
 // the layer), on conductor m.
 std::vector<double> passive_gaps_mm(const TetMesh& m) {
-  const LabelledFaces faces = extract_labelled_faces(m);
-  std::vector<Eigen::Index> wall;
-  std::vector<char> facing(m.num_points(), 0), myocardium(m.num_points(), 0);
+  const LayerSides sides = layer_sides(m);
+  std::vector<char> myocardium(m.num_points(), 0);
   for (int c = 0; c < m.num_cells(); ++c)
     for (int k = 0; k < 4; ++k) myocardium[m.cells(k, c)] |= data::is_myocardium(m.labels[c]);
-  for (int f = 0; f < faces.size(); ++f) {
-    const int o = faces.owner_label[f], n = faces.neighbour_label[f];
-    if (o == data::kPericardialLayer && n >= 0 && !data::is_heart(n)) wall.push_back(f);
-    if (data::is_heart(o) && n == data::kPericardialLayer)
-      for (int k = 0; k < 3; ++k) facing[faces.triangles(k, f)] = 1;
-  }
-  ContactCondition c;
-  c.surface.triangles.resize(6, 0);
-  c.obstacle_points_mm = m.points;
-  c.obstacle_triangles = faces.triangles(Eigen::all, wall).colwise().reverse();
-  const ContactObstacle sac(c, m.points);
   std::vector<double> gaps;
   for (int i = 0; i < m.num_points(); ++i) {
-    if (!facing[i] || myocardium[i]) continue;
+    if (!sides.heart_side[i] || myocardium[i]) continue;
     Eigen::Vector3d at, normal;
-    sac.closest(m.points.col(i), at, normal);
+    sides.wall->closest(m.points.col(i), at, normal);
     gaps.push_back((m.points.col(i) - at).dot(normal));
   }
   return gaps;
