@@ -85,8 +85,8 @@ BeatComparison compare_beats(const EcgRecord& sim_in, const EcgRecord& ref_in, i
     throw Error("compare_beats: the aligned beats overlap by less than 200 ms");
   out.lag_ms = lag * ms;
   out.overlap_ms = o.length * ms;
-  out.overlap_start_ms = o.ref_start * ms;
   out.sim_normalised = s, out.ref_normalised = r;
+  out.sim_normalised.t0_ms = out.ref_normalised.t0_ms = r.t0_ms + o.ref_start * ms;
   out.sim_normalised.mV = s.mV.middleRows(o.sim_start, o.length);
   out.ref_normalised.mV = r.mV.middleRows(o.ref_start, o.length);
   for (int k = 0; k < 12; ++k) {

@@ -28,8 +28,8 @@ struct BeatComparison {
   double lag_ms = 0; // reference time = simulated time + lag
   double overlap_ms = 0;
   BeatFiducials sim, ref;
-  EcgRecord sim_normalised, ref_normalised; // overlap window only, on the reference time axis
-  double overlap_start_ms = 0;              // of the windows above, in reference time
+  // The overlap window only, on the reference time axis (t0_ms: where it starts in the reference).
+  EcgRecord sim_normalised, ref_normalised;
 };
 
 BeatComparison compare_beats(const EcgRecord& sim, const EcgRecord& ref, int ref_r_index,

@@ -52,20 +52,21 @@ EcgRecord read_ecg_csv(const std::filesystem::path& file) {
       throw FileError(file, "time column is not uniform at row " + std::to_string(k + 2));
   if (!(dt > 0)) throw FileError(file, "time must increase");
   r.fs_hz = 1000.0 / dt;
+  r.t0_ms = t.front();
   r.mV = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
       values.data(), static_cast<Eigen::Index>(t.size()),
       static_cast<Eigen::Index>(r.leads.size()));
   return r;
 }
 
-void write_ecg_csv(const std::filesystem::path& file, const EcgRecord& r, double t0_ms) {
+void write_ecg_csv(const std::filesystem::path& file, const EcgRecord& r) {
   std::ofstream out(file);
   out << "time_ms";
   for (const auto& l : r.leads) out << "," << l;
   out << "\n";
   char buf[64];
   for (int k = 0; k < r.num_samples(); ++k) {
-    std::snprintf(buf, sizeof buf, "%.6g", t0_ms + 1000.0 * k / r.fs_hz);
+    std::snprintf(buf, sizeof buf, "%.6g", r.t0_ms + 1000.0 * k / r.fs_hz);
     out << buf;
     for (int s = 0; s < r.mV.cols(); ++s) {
       std::snprintf(buf, sizeof buf, ",%.9g", r.mV(k, s));

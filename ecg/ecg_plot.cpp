@@ -15,8 +15,9 @@ void plot_twelve_leads(const std::filesystem::path& png, const std::vector<PlotT
   constexpr double px_per_mm = 6, mm_per_ms = 0.025, mm_per_mV = 10;
   double t_min = 1e300, t_max = -1e300, v_max = 0.5;
   for (const auto& tr : traces) {
-    t_min = std::min(t_min, tr.t0_ms);
-    t_max = std::max(t_max, tr.t0_ms + 1000.0 * (tr.record->num_samples() - 1) / tr.record->fs_hz);
+    t_min = std::min(t_min, tr.record->t0_ms);
+    t_max = std::max(t_max,
+                     tr.record->t0_ms + 1000.0 * (tr.record->num_samples() - 1) / tr.record->fs_hz);
     v_max = std::max(v_max, tr.record->mV.cwiseAbs().maxCoeff());
   }
   const int panel_w = static_cast<int>(std::ceil((t_max - t_min) * mm_per_ms * px_per_mm)) + 20;
@@ -52,7 +53,7 @@ void plot_twelve_leads(const std::filesystem::path& png, const std::vector<PlotT
       if (c < 0) continue;
       std::vector<cv::Point> pts;
       for (int s = 0; s < r.num_samples(); ++s) {
-        const double t = traces[k].t0_ms + 1000.0 * s / r.fs_hz;
+        const double t = traces[k].record->t0_ms + 1000.0 * s / r.fs_hz;
         pts.emplace_back(box.x + static_cast<int>((t - t_min) * mm_per_ms * px_per_mm),
                          mid - static_cast<int>(r.mV(s, c) * mm_per_mV * px_per_mm));
       }

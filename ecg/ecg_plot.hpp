@@ -8,9 +8,8 @@
 namespace beatfield::ecg {
 
 struct PlotTrace {
-  const EcgRecord* record; // 12 leads, all traces on one time axis starting at t0_ms
+  const EcgRecord* record; // 12 leads; the traces share one time axis (each from its t0_ms)
   std::string label;
-  double t0_ms = 0;
 };
 
 // 12-lead figure in the clinical layout (columns I-III, aVR-aVF, V1-V3, V4-V6) on ECG paper

@@ -34,6 +34,7 @@ int EcgRecord::lead_index(const std::string& name) const {
 EcgRecord EcgRecord::twelve_leads() const {
   EcgRecord r;
   r.fs_hz = fs_hz;
+  r.t0_ms = t0_ms;
   r.source = source;
   r.mV.resize(num_samples(), 12);
   for (int k = 0; k < 12; ++k) {

@@ -14,6 +14,7 @@ inline const std::array<std::string, 12> kTwelveLeads = {"I",  "II", "III", "aVR
 // Multi-lead ECG: samples x leads in mV at a uniform rate.
 struct EcgRecord {
   double fs_hz = 1000;
+  double t0_ms = 0; // time of the first sample
   std::vector<std::string> leads;
   Eigen::MatrixXd mV; // rows: samples, cols: leads
   std::string source;

@@ -82,6 +82,7 @@ public:
     solve_iterations_ += f.solve_iterations;
     solve_iterations_max_ = std::max(solve_iterations_max_, f.solve_iterations);
     const int k = static_cast<int>(leads_.mV.rows());
+    if (k == 0) leads_.t0_ms = t_ms;
     leads_.mV.conservativeResize(k + 1, 12);
     leads_.mV.row(k) = ecg::twelve_leads(f.electrodes_mV).transpose();
     bspm_.write_frame(t_ms, {{"phi_mV", f.bspm_mV.transpose()}});
@@ -94,7 +95,8 @@ public:
     if (leads_.mV.rows() == 0) return;
     write_ecg_outputs(run, leads_, "dynamic (contracting heart)",
                       "beatfield beat: 12-lead ECG (" + model_.name + ", contracting heart)");
-    write_bspm_figures(cfg, forward_.body_surface(), frames_, 1000.0 / leads_.fs_hz, model_, run);
+    write_bspm_figures(cfg, forward_.body_surface(), frames_, 1000.0 / leads_.fs_hz, leads_.t0_ms,
+                       model_, run);
     run.add_stage_time("conductor_move", move_s_);
     run.add_stage_time("layer_remesh", remesh_s_);
     run.add_stage_time("forward_setup", setup_s_);
@@ -415,15 +417,24 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     RunFolder::Stage stage(run, "torso_setup");
     torso = std::make_unique<DynamicTorso>(model, cfg, heart, located, imaged, run);
   }
-  const double ecg_every = cfg.get_double("beat.output_every_ms");
   auto record_ecg = [&](double t, const Eigen::Matrix3Xd& x) {
     if (torso) torso->record(t, x - imaged.points, ep.potential_mV());
   };
   std::vector<mechanics::HemodynamicSample>& samples = record.samples;
   const double t_first = beat.time_ms();
   write_frames(t_first, solid.current_points(), true, true);
+  // The ECG frames are uniform from the beat's start on (a restart between two records its first
+  // at the next one), so their interval must be a whole number of steps.
+  const double ecg_every = cfg.get_double("beat.output_every_ms");
+  if (const double n = ecg_every / settings.dt_ms; std::abs(n - std::round(n)) > 1e-9 || n < 0.5)
+    throw Error("beat.output_every_ms: must be a whole number of mech.dt_ms steps (" +
+                std::to_string(settings.dt_ms) + " ms)");
+  // Steps are dt apart: a step is on the grid of `every` when it is within dt of a multiple.
+  auto on_grid = [&](double t, double every) {
+    return std::fmod(t + 1e-6, every) < settings.dt_ms - 1e-9;
+  };
   try {
-    record_ecg(t_first, solid.current_points());
+    if (on_grid(t_first, ecg_every)) record_ecg(t_first, solid.current_points());
   } catch (const Error& e) {
     throw Error("the moving conductor failed at " + std::to_string(t_first) +
                 " ms, after the passive inflation (an epicardium through the pericardial cavity "
@@ -472,14 +483,12 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
       cycle_start = x;
       record.reset_motion();
     }
-    auto due = [&](double every) {
-      return std::fmod(t + 1e-6, every) < settings.dt_ms - 1e-9 || k + 1 == steps;
-    };
+    auto due = [&](double every) { return on_grid(t, every) || k + 1 == steps; };
     write_frames(t, x, due(heart_every), due(vm_every));
     // The traces, figures and metrics so far, so that an interrupted beat keeps them.
     if (due(heart_every)) report_beats(run, samples, period);
     if (checkpoint_every > 0 && due(checkpoint_every)) write_checkpoint();
-    if (due(ecg_every)) {
+    if (on_grid(t, ecg_every)) {
       try {
         const auto frame_start = std::chrono::steady_clock::now();
         record_ecg(t, x);

@@ -90,12 +90,11 @@ void write_outputs(const ecg::BeatComparison& cmp, const std::string& ref_label,
     both.leads.push_back("sim_" + ecg::kTwelveLeads[k]);
   }
   for (int k = 0; k < 12; ++k) both.leads.push_back("ref_" + ecg::kTwelveLeads[k]);
-  ecg::write_ecg_csv(run.file("aligned_beats.csv"), both, cmp.overlap_start_ms);
+  ecg::write_ecg_csv(run.file("aligned_beats.csv"), both);
   std::vector<std::string> notes;
   for (const auto& l : cmp.leads) notes.push_back("r = " + fmt(l.r, "%.2f"));
   ecg::plot_twelve_leads(run.file("overlay.png"),
-                         {{&cmp.ref_normalised, ref_label, cmp.overlap_start_ms},
-                          {&cmp.sim_normalised, "simulated", cmp.overlap_start_ms}},
+                         {{&cmp.ref_normalised, ref_label}, {&cmp.sim_normalised, "simulated"}},
                          "beatfield validate: r mean (9 leads) = " + fmt(cmp.r_mean_9), notes);
 }
 

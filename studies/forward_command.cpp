@@ -143,10 +143,10 @@ void forward_on_model(const std::filesystem::path& dir, const std::filesystem::p
   run.set_metric("surface_csv_time_ms", peak_ms);
   const double solve_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  ecg::write_ecg_csv(run.file("leads.csv"), leads, vm.times_ms[0]);
+  leads.t0_ms = vm.times_ms[0];
+  ecg::write_ecg_csv(run.file("leads.csv"), leads);
   ecg::write_wfdb(run.file("leads"), leads);
-  ecg::plot_twelve_leads(run.file("ecg.png"),
-                         {{&leads, vm_file.filename().string(), vm.times_ms[0]}},
+  ecg::plot_twelve_leads(run.file("ecg.png"), {{&leads, vm_file.filename().string()}},
                          "beatfield forward: 12-lead ECG of " + vm_file.filename().string());
   run.add_stage_time("forward_setup", forward.setup_seconds());
   run.add_stage_time("forward_solves", solve_s);

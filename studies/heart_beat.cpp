@@ -102,7 +102,7 @@ void run_heart_beat(const Config& cfg, RunFolder& run, bool quiet) {
                     "beatfield beat: 12-lead ECG (" + model.name + ", fixed geometry)");
   {
     RunFolder::Stage stage(run, "bspm_figures");
-    write_bspm_figures(cfg, forward.body_surface(), bspm_frames, every, model, run);
+    write_bspm_figures(cfg, forward.body_surface(), bspm_frames, every, leads.t0_ms, model, run);
   }
   TetMesh maps = ep;
   maps.point_data["activation_ms"] = solver.activation_ms().transpose();

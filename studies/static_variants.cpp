@@ -83,6 +83,7 @@ StaticVariant evaluate_static_variant(MovingTorsoForward& forward, const Conduct
   s.frame = frame;
   const std::vector<double>& t = vm_frames.times();
   s.leads.fs_hz = t.size() > 1 ? 1000.0 / (t[1] - t[0]) : 1000.0;
+  s.leads.t0_ms = t.empty() ? 0 : t[0];
   s.leads.leads.assign(ecg::kTwelveLeads.begin(), ecg::kTwelveLeads.end());
   s.leads.source = "static " + frame.name + " geometry (t = " + std::to_string(frame.t_ms) + " ms)";
   s.leads.mV.resize(vm_frames.frames(), 12);

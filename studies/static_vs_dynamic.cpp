@@ -315,7 +315,7 @@ void run_static_vs_dynamic(const Config& cfg, RunFolder& run, bool quiet,
   write_overlays(configs, w, curve, run);
   write_t_maps(configs, forward.body_surface(), w, fid, model, run);
   std::vector<ecg::PlotTrace> traces;
-  for (const Configuration& c : configs) traces.push_back({&c.leads, c.name, 0});
+  for (const Configuration& c : configs) traces.push_back({&c.leads, c.name});
   ecg::plot_twelve_leads(run.file("ecg_static_vs_dynamic.png"), traces,
                          "beatfield study static-vs-dynamic: " + model.name);
 }

@@ -53,7 +53,7 @@ void register_validate_command(CLI::App& app) {
     const ecg::MedianBeat beat = measured_median_beat(rec, cfg, rec.fs_hz);
     ecg::write_ecg_csv(run.file("leads.csv"), beat.beat);
     ecg::write_wfdb(run.file("leads"), beat.beat);
-    ecg::plot_twelve_leads(run.file("leads.png"), {{&beat.beat, "median beat", 0}},
+    ecg::plot_twelve_leads(run.file("leads.png"), {{&beat.beat, "median beat"}},
                            m->measured.filename().string());
     run.set_metric("measured_hr_bpm", beat.heart_rate_bpm);
     run.set_metric("measured_beats_used", beat.beats_used);

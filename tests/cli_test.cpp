@@ -498,24 +498,26 @@ TEST(Cli, PaceWithStrongTroponinCouplingWritesTheCoupledTwitch) {
   EXPECT_EQ(rows, 50000); // one beat of 0.02 ms steps
 }
 
-// The shipped coarse dynamic study from the inflation through the first 24 ms (the sinus node
+// The shipped coarse dynamic study from the inflation through the first 26 ms (the sinus node
 // fires at 0 ms): the heart solid and circulation, the moving conductor (carried layer, kept
 // factorization) and the outputs, end to end from the command line; an ECG and BSPM frame every
-// 4 ms. A regression of the pipeline, not of a whole beat (that takes half an hour here).
+// 4 ms (none at the last step, 26 ms, off that grid). Then a restart from the checkpoint at 26 ms
+// to 34 ms, whose ECG goes on on the same grid (28 and 32 ms). A regression of the pipeline, not
+// of a whole beat (that takes half an hour here).
 TEST(Cli, DynamicBeatOnTheCoarseModelMovesTheConductorEveryFrame) {
   const auto dir = beatfield::test::temp_dir("cli");
   const auto out = dir / "dynamic";
   const std::string cache = BEATFIELD_TEST_CACHE;
   ASSERT_EQ(run("beat --quiet --study " + std::string(BEATFIELD_SOURCE_DIR) +
                     "/docs/studies/dynamic-coarse.toml --set model.cache_dir=" + cache +
-                    " --set ep.cache_dir=" + cache + " --set beat.duration_ms=24 --out " +
+                    " --set ep.cache_dir=" + cache + " --set beat.duration_ms=26 --out " +
                     out.string(),
                 dir / "log.txt"),
             0)
       << beatfield::test::read_text(dir / "log.txt");
   const auto m = json_of(out / "metrics.json");
   EXPECT_EQ(m["step_cuts"].get<int>(), 0);
-  EXPECT_EQ(m["coupling_steps"].get<int>(), 12);
+  EXPECT_EQ(m["coupling_steps"].get<int>(), 13);
   // The unloaded reference: the diastatic pressures inflate it back to the imaged ventricles. A
   // mean nodal error under 0.1 mm over about 10^4 mm^2 of endocardium is under 1 mL (< 1%); the
   // soft passive law takes more than 5% of volume to 7.3 mmHg (14% from the imaged heart).
@@ -529,7 +531,7 @@ TEST(Cli, DynamicBeatOnTheCoarseModelMovesTheConductorEveryFrame) {
   EXPECT_GT(m["min_det_F"].get<double>(), 0.0);
   EXPECT_LE(m["min_det_F"].get<double>(), m["final_min_det_F"].get<double>());
   EXPECT_GE(m["min_det_F_ms"].get<double>(), 0.0);
-  EXPECT_LE(m["min_det_F_ms"].get<double>(), 24.0);
+  EXPECT_LE(m["min_det_F_ms"].get<double>(), 26.0);
   EXPECT_GE(m["layer_kept_frames"].get<int>(), 1);
   EXPECT_GT(m["forward_solve_iterations_mean"].get<double>(), 1.0); // kept factors were used
   for (const char* f : {"heart.xdmf", "vm_frames.xdmf", "circulation.csv", "ecg.png"})
@@ -539,6 +541,7 @@ TEST(Cli, DynamicBeatOnTheCoarseModelMovesTheConductorEveryFrame) {
   EXPECT_NEAR(bspm.times().back(), 24.0, 1e-9);
   const auto ecg = beatfield::ecg::read_ecg_csv(out / "leads.csv");
   ASSERT_EQ(ecg.num_samples(), 7);
+  EXPECT_EQ(ecg.t0_ms, 0.0);
   // The P wave from the sinus node in the superior right atrium: its vector points down and to
   // the left (normal P axis 0-75 deg), so I and II rise positive and aVR negative as the atria
   // activate, II the largest.
@@ -550,4 +553,25 @@ TEST(Cli, DynamicBeatOnTheCoarseModelMovesTheConductorEveryFrame) {
   }
   EXPECT_GT(ecg.mV(6, II), 0.1);
   EXPECT_GT(ecg.mV(6, II), ecg.mV(6, I));
+
+  const auto again = dir / "restarted";
+  ASSERT_EQ(run("beat --quiet --study " + std::string(BEATFIELD_SOURCE_DIR) +
+                    "/docs/studies/dynamic-coarse.toml --set model.cache_dir=" + cache +
+                    " --set ep.cache_dir=" + cache +
+                    " --set beat.restart_from=" + (out / "checkpoint.h5").string() +
+                    " --set beat.duration_ms=34 --out " + again.string(),
+                dir / "log_restart.txt"),
+            0)
+      << beatfield::test::read_text(dir / "log_restart.txt");
+  const beatfield::io::XdmfReader bspm_again(again / "bspm.xdmf");
+  ASSERT_EQ(bspm_again.frames(), 2);
+  EXPECT_NEAR(bspm_again.times()[0], 28.0, 1e-9);
+  EXPECT_NEAR(bspm_again.times()[1], 32.0, 1e-9);
+  const auto ecg_again = beatfield::ecg::read_ecg_csv(again / "leads.csv");
+  ASSERT_EQ(ecg_again.num_samples(), 2);
+  EXPECT_NEAR(ecg_again.t0_ms, 28.0, 1e-9);
+  EXPECT_NEAR(1000.0 / ecg_again.fs_hz, 4.0, 1e-9);
+  // The P wave still rising in II from where the first run left it.
+  EXPECT_GT(ecg_again.mV(0, II), ecg.mV(6, II));
+  EXPECT_GT(ecg_again.mV(1, II), ecg_again.mV(0, II));
 }

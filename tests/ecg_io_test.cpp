@@ -127,10 +127,12 @@ TEST(Wfdb, Format212AndWriterRoundTrip) {
 
 TEST(EcgCsv, RoundTripAndErrors) {
   const auto dir = test::temp_dir("csv");
-  const ecg::EcgRecord syn = test::synthetic_ecg(1000, 900, {400});
+  ecg::EcgRecord syn = test::synthetic_ecg(1000, 900, {400});
+  syn.t0_ms = 270; // a record that starts late (a restarted beat) keeps its time axis
   ecg::write_ecg_csv(dir / "leads.csv", syn);
   const ecg::EcgRecord back = ecg::read_ecg_csv(dir / "leads.csv");
   EXPECT_NEAR(back.fs_hz, 1000, 1e-9);
+  EXPECT_NEAR(back.t0_ms, 270, 1e-9);
   EXPECT_LT((back.mV - syn.mV).cwiseAbs().maxCoeff(), 1e-8);
   test::write_text(dir / "gap.csv", "time_ms,I\n0,1\n1,2\n3,3\n");
   EXPECT_THROW(ecg::read_ecg_csv(dir / "gap.csv"), Error);
