@@ -40,23 +40,54 @@ HarmonicExtension::HarmonicExtension(const TetMesh& mesh, std::vector<int> fixed
   for (const auto& t : ff)
     if (t.row() == t.col()) diag_scale = std::max(diag_scale, t.value());
   for (int i = 0; i < m; ++i) ff.emplace_back(i, i, 1e-12 * diag_scale);
-  SparseMatrix A(m, m);
-  A.setFromTriplets(ff.begin(), ff.end());
+  operator_.resize(m, m);
+  operator_.setFromTriplets(ff.begin(), ff.end());
+  diagonal_ = operator_.diagonal();
   coupling_.resize(m, n);
   coupling_.setFromTriplets(fc.begin(), fc.end());
   solver_ = make_linear_solver({});
-  solver_->compute(A);
+  solver_->compute(operator_);
 }
 
-Eigen::MatrixXd HarmonicExtension::apply(const Eigen::MatrixXd& values) const {
+void HarmonicExtension::hold(const std::vector<int>& held_nodes) {
+  if (held_nodes == held_nodes_) return;
+  for (int node : held_nodes)
+    if (node < 0 || node >= num_nodes_ || free_index_[node] < 0)
+      throw Error("harmonic_extension: node " + std::to_string(node) +
+                  " is fixed or in no cell, so it cannot be held");
+  // Each diagonal is set from the assembled one, so a set of held nodes factorizes to the same
+  // bits whatever was held before.
+  for (size_t k = 0; k < held_nodes_.size(); ++k) {
+    const int i = free_index_[held_nodes_[k]];
+    operator_.coeffRef(i, i) = diagonal_[i];
+  }
+  held_nodes_.clear(), penalty_.clear();
+  for (const int node : held_nodes) {
+    const int i = free_index_[node];
+    // 1e8 times the node's own stiffness: held to 1e-8 of the neighbours' differences.
+    const double penalty = 1e8 * diagonal_[i];
+    operator_.coeffRef(i, i) = diagonal_[i] + penalty;
+    held_nodes_.push_back(node), penalty_.push_back(penalty);
+  }
+  solver_->factorize(operator_);
+}
+
+Eigen::MatrixXd HarmonicExtension::apply(const Eigen::MatrixXd& values,
+                                         const Eigen::MatrixXd& held_values) const {
   if (values.cols() != static_cast<Eigen::Index>(fixed_nodes_.size()))
     throw Error("harmonic_extension: values and fixed nodes differ in number");
+  if (held_values.cols() != static_cast<Eigen::Index>(held_nodes_.size()) ||
+      (!held_nodes_.empty() && held_values.rows() != values.rows()))
+    throw Error("harmonic_extension: " + std::to_string(held_values.cols()) + " values for " +
+                std::to_string(held_nodes_.size()) + " held nodes");
   Eigen::MatrixXd u = Eigen::MatrixXd::Zero(values.rows(), num_nodes_);
   for (size_t i = 0; i < fixed_nodes_.size(); ++i) u.col(fixed_nodes_[i]) = values.col(i);
   if (!solver_) return u;
   Eigen::VectorXd x;
   for (int r = 0; r < values.rows(); ++r) {
-    const Eigen::VectorXd b = -(coupling_ * u.row(r).transpose());
+    Eigen::VectorXd b = -(coupling_ * u.row(r).transpose());
+    for (size_t k = 0; k < held_nodes_.size(); ++k)
+      b[free_index_[held_nodes_[k]]] += penalty_[k] * held_values(r, static_cast<Eigen::Index>(k));
     solver_->solve(b, x);
     for (int i = 0; i < num_nodes_; ++i)
       if (free_index_[i] >= 0) u(r, i) = x[free_index_[i]];

@@ -100,24 +100,27 @@ void MovingTorsoForward::move(const Eigen::Matrix3Xd& u, const FieldMap* fibre_f
     if (known[i] && heart_node_[i]) d.col(i) = u.col(i);
   cost_ = {};
   if (passive_.num_points() > 0) {
-    std::vector<int> fixed_nodes;
-    std::vector<Eigen::Vector3d> values;
+    std::vector<int> fixed_nodes, held_nodes;
     std::vector<char> fixed(passive_.num_points(), 0);
     for (int i = 0; i < passive_.num_points(); ++i)
-      if (known[passive_node_[i]])
-        fixed_nodes.push_back(i), values.push_back(u.col(passive_node_[i])), fixed[i] = 1;
+      if (known[passive_node_[i]]) fixed_nodes.push_back(i), fixed[i] = 1;
+    Eigen::MatrixXd given(3, static_cast<Eigen::Index>(fixed_nodes.size()));
+    for (size_t k = 0; k < fixed_nodes.size(); ++k)
+      given.col(static_cast<Eigen::Index>(k)) = u.col(passive_node_[fixed_nodes[k]]);
+    std::vector<Eigen::Vector3d> held_values;
     // Passes of the extension, each holding the surface nodes it brought too near the sac.
     for (int pass = 0;; ++pass) {
-      Eigen::MatrixXd given(3, static_cast<Eigen::Index>(fixed_nodes.size()));
-      for (size_t k = 0; k < values.size(); ++k)
-        given.col(static_cast<Eigen::Index>(k)) = values[k];
-      // Each pass's extension is kept: a frame that holds the same nodes as the one before
-      // reuses the factorizations (and so moves its heart to the same bits).
+      // Each pass has its own extension, kept: a frame that holds the same nodes as the one
+      // before reuses its factorization, and a new set costs a numeric factorization only.
       std::unique_ptr<HarmonicExtension>& extension = extensions_[static_cast<size_t>(pass)];
       if (!extension || extension->fixed_nodes() != fixed_nodes)
         extension = std::make_unique<HarmonicExtension>(passive_, fixed_nodes);
-      const Eigen::MatrixXd up = extension->apply(given);
-      int held = 0;
+      extension->hold(held_nodes);
+      Eigen::MatrixXd held(3, static_cast<Eigen::Index>(held_nodes.size()));
+      for (size_t k = 0; k < held_values.size(); ++k)
+        held.col(static_cast<Eigen::Index>(k)) = held_values[k];
+      const Eigen::MatrixXd up = extension->apply(given, held);
+      int newly_held = 0;
       for (size_t k = 0; k < facing_sac_.size() && pass < kSacPasses; ++k) {
         const int i = facing_sac_[k];
         if (fixed[i]) continue;
@@ -128,11 +131,11 @@ void MovingTorsoForward::move(const Eigen::Matrix3Xd& u, const FieldMap* fibre_f
         if (gap >= held_gap_mm_[k]) continue;
         // Pushed back along the wall's normal by the shortfall only: continuous in the motion
         // (placing it at the closest point plus the gap jumps where that point is on an edge).
-        fixed_nodes.push_back(i), fixed[i] = 1, ++held;
-        values.push_back(up.col(i) + (held_gap_mm_[k] - gap) * normal);
+        held_nodes.push_back(i), fixed[i] = 1, ++newly_held;
+        held_values.push_back(up.col(i) + (held_gap_mm_[k] - gap) * normal);
       }
-      cost_.sac_held_nodes += held;
-      if (held > 0) continue;
+      cost_.sac_held_nodes += newly_held;
+      if (newly_held > 0) continue;
       for (int i = 0; i < passive_.num_points(); ++i)
         if (!known[passive_node_[i]]) d.col(passive_node_[i]) = up.col(i);
       break;
