@@ -157,6 +157,7 @@ HemodynamicSample CavityCirculationCoupling::sample() const {
   s.pulmonary_venous_mmHg = y_[ClosedLoopCirculation::PPulVen];
   s.flows = loop_.valve_flows(y_.data(), p);
   s.atria_active = loop_.params().la.activation(t_, loop_.params().period_ms) > 0;
+  s.ventricles_active = loop_.params().lv.activation(t_, loop_.params().period_ms) > 0;
   return s;
 }
 

@@ -38,8 +38,10 @@ std::vector<CardiacPhase> cardiac_phases(const std::vector<HemodynamicSample>& s
       p = s.atria_active ? CardiacPhase::AtrialContraction : CardiacPhase::Filling;
     else if (last == CardiacPhase::Ejection || last == CardiacPhase::IsovolumicRelaxation)
       p = CardiacPhase::IsovolumicRelaxation;
-    else
+    else if (s.ventricles_active)
       p = CardiacPhase::IsovolumicContraction;
+    else
+      p = s.atria_active ? CardiacPhase::AtrialContraction : CardiacPhase::Filling;
     phases.push_back(last = p);
   }
   return phases;
@@ -133,6 +135,7 @@ ElastanceLoopRun run_elastance_loop(const ClosedLoopCirculation& loop, int max_b
     s.systemic_venous_mmHg = y[C::PSysVen], s.pulmonary_venous_mmHg = y[C::PPulVen];
     s.flows = loop.valve_flows(y, p);
     s.atria_active = loop.params().la.activation(t, period) > 0;
+    s.ventricles_active = loop.params().lv.activation(t, period) > 0;
     run.samples.push_back(s);
     run.blood_volume_drift_mL = std::max(run.blood_volume_drift_mL,
                                          std::abs(loop.blood_volume_mL(y) - run.blood_volume_mL));

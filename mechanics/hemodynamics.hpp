@@ -15,13 +15,15 @@ struct HemodynamicSample {
   double aortic_mmHg = 0, pulmonary_artery_mmHg = 0;
   double systemic_venous_mmHg = 0, pulmonary_venous_mmHg = 0;
   ClosedLoopCirculation::ValveFlows flows{};
-  bool atria_active = false; // atrial contraction under way
+  bool atria_active = false;      // atrial contraction under way
+  bool ventricles_active = false; // ventricular contraction under way
 };
 
 // The left heart's phases, from its valve flows (a valve counts as open above 1 mL/s), pressures
-// and the atrial activation: filling (or diastasis, the LV not above the LA) with the atria
-// contracting is atrial contraction; both valves closed with the LV above the LA is isovolumic
-// contraction after filling and isovolumic relaxation after ejection.
+// and the atrial and ventricular activation: filling (or diastasis, the LV not above the LA or
+// the ventricles at rest) with the atria contracting is atrial contraction; both valves closed
+// with the LV above the LA is isovolumic relaxation after ejection, else isovolumic contraction
+// once the ventricles contract (before, a diastasis with the mitral valve shut).
 enum class CardiacPhase {
   AtrialContraction,
   IsovolumicContraction,

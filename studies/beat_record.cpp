@@ -24,6 +24,10 @@ void BeatRecord::save(io::StateArrays& out) const {
   for (const mechanics::HemodynamicSample& s : samples)
     venous.insert(venous.end(), {s.systemic_venous_mmHg, s.pulmonary_venous_mmHg});
   out.put("record.venous_mmHg", std::move(venous));
+  std::vector<double> ventricles; // also a key of its own
+  for (const mechanics::HemodynamicSample& s : samples)
+    ventricles.push_back(s.ventricles_active ? 1.0 : 0.0);
+  out.put("record.ventricles_active", std::move(ventricles));
   out.put("record.motion",
           std::vector<double>{esv_mL, twist_apex_deg, twist_base_deg, avpd_lv_mm, avpd_rv_mm,
                               avpd_septum_mm, double(newton_iterations), double(cuts),
@@ -48,6 +52,10 @@ void BeatRecord::load(const io::StateArrays& in) {
     for (size_t k = 0; k < samples.size(); ++k)
       samples[k].systemic_venous_mmHg = venous[2 * k],
       samples[k].pulmonary_venous_mmHg = venous[2 * k + 1];
+  }
+  if (in.contains("record.ventricles_active")) {
+    const std::vector<double>& active = in.get("record.ventricles_active", long(samples.size()));
+    for (size_t k = 0; k < samples.size(); ++k) samples[k].ventricles_active = active[k] != 0;
   }
   const std::vector<double>& m = in.get("record.motion");
   if (m.size() != 8 && m.size() != 9)

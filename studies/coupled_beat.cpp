@@ -27,9 +27,11 @@
 namespace beatfield {
 namespace {
 
-// Mean atrial active tension above which the atria count as contracting (a few % of the atrial
-// twitch's peak; diastolic tension is zero).
+// Mean active tension above which the atria count as contracting (a few % of the atrial
+// twitch's peak; diastolic tension is zero), and the ventricles (their diastolic mean in the
+// coarse beat, 0.3-0.55 kPa, four times over; 100-150 kPa in systole).
 constexpr double kAtrialSystoleTension_kPa = 1.0;
+constexpr double kVentricularSystoleTension_kPa = 2.0;
 
 // Prefix of the reload's metrics in the beat's state.
 constexpr const char* kReloadMetric = "reload_metric.";
@@ -353,14 +355,18 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   settings.dt_ms = cfg.get_double("mech.dt_ms");
   settings.stretch_rate = cfg.get_string("mech.tension_stretch_rate") == "mechanics";
   settings.reference_stretch = cfg.get_double("mech.tension_reference_stretch");
-  const std::vector<int> atrial_nodes = regions[1].nodes;
+  const std::vector<int> ventricular_nodes = regions[0].nodes, atrial_nodes = regions[1].nodes;
   ElectromechanicalBeat beat(ep, std::move(regions), mapping, solid, coupling, settings);
   // Atrial systole from the FE atria's own tension (the 0D loop's atrial timing is not theirs).
   auto sample = [&] {
     mechanics::HemodynamicSample s = beat.sample();
-    double sum = 0;
-    for (int i : atrial_nodes) sum += beat.tension_kPa()[i];
-    s.atria_active = sum > kAtrialSystoleTension_kPa * std::max<size_t>(1, atrial_nodes.size());
+    auto mean_tension = [&](const std::vector<int>& nodes) {
+      double sum = 0;
+      for (int i : nodes) sum += beat.tension_kPa()[i];
+      return sum / static_cast<double>(std::max<size_t>(1, nodes.size()));
+    };
+    s.atria_active = mean_tension(atrial_nodes) > kAtrialSystoleTension_kPa;
+    s.ventricles_active = mean_tension(ventricular_nodes) > kVentricularSystoleTension_kPa;
     return s;
   };
   BeatRecord record;

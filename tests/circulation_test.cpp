@@ -21,21 +21,29 @@ TEST(Circulation, ElastanceActivationIsARaisedCosine) {
   EXPECT_NEAR(la.activation(900 + 170 - 1000, T), 1, 1e-12);
 }
 
-// Diastasis (LV at the LA's pressure, no flow) is filling, not isovolumic contraction; both
-// valves shut with the LV above the LA is isovolumic contraction before ejection and relaxation
-// after it.
+// Diastasis (LV at the LA's pressure, no flow, or the mitral valve shut with the LV a little
+// above the LA and the ventricles at rest) is filling, not isovolumic contraction; both valves
+// shut with the LV above the LA is isovolumic contraction once the ventricles contract and
+// relaxation after ejection.
 TEST(Circulation, PhasesFromFlowsAndPressures) {
   struct S {
     double la, lv, mitral, aortic;
-    bool atria;
+    bool atria, ventricles;
   };
-  const std::vector<S> seq = {{7, 7, 0, 0, false},   {7, 7, 0, 0, true},      {9, 8, 0.05, 0, true},
-                              {8, 12, 0, 0, true},   {10, 90, 0, 0.2, false}, {10, 60, 0, 0, false},
-                              {9, 8.9, 0, 0, false}, {9, 6, 0.3, 0, false}};
+  const std::vector<S> seq = {
+      {7, 7, 0, 0, false, false},   {7, 7.5, 0, 0, false, false}, {7, 7.5, 0, 0, true, false},
+      {9, 8, 0.05, 0, true, false}, {8, 12, 0, 0, true, true},    {10, 90, 0, 0.2, false, true},
+      {10, 60, 0, 0, false, true},  {9, 8.9, 0, 0, false, false}, {9, 6, 0.3, 0, false, false}};
   using P = CardiacPhase;
-  const std::vector<P> expected = {
-      P::Filling,  P::AtrialContraction,    P::AtrialContraction, P::IsovolumicContraction,
-      P::Ejection, P::IsovolumicRelaxation, P::Filling,           P::Filling};
+  const std::vector<P> expected = {P::Filling,
+                                   P::Filling,
+                                   P::AtrialContraction,
+                                   P::AtrialContraction,
+                                   P::IsovolumicContraction,
+                                   P::Ejection,
+                                   P::IsovolumicRelaxation,
+                                   P::Filling,
+                                   P::Filling};
   std::vector<HemodynamicSample> samples;
   for (const S& s : seq) {
     HemodynamicSample h;
@@ -43,6 +51,7 @@ TEST(Circulation, PhasesFromFlowsAndPressures) {
     h.pressure_mmHg[ClosedLoopCirculation::LV] = s.lv;
     h.flows = {s.mitral, s.aortic, 0, 0};
     h.atria_active = s.atria;
+    h.ventricles_active = s.ventricles;
     samples.push_back(h);
   }
   const std::vector<P> phases = cardiac_phases(samples);
