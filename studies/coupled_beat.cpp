@@ -22,6 +22,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <future>
 #include <map>
 
 namespace beatfield {
@@ -38,7 +39,8 @@ constexpr const char* kReloadMetric = "reload_metric.";
 
 // The torso's part of the dynamic beat: the conductor's myocardium, valve plane and fat follow
 // the solid (P2 interpolation), the rest of the heart its harmonic extension, the layer is
-// carried along or remeshed, and leads and BSPM are recorded per frame.
+// carried along or remeshed, and leads and BSPM are recorded per frame. Nothing of it feeds back
+// into the beat, so a frame may run on a second thread while the beat goes on (beat.overlap_torso).
 class DynamicTorso {
 public:
   DynamicTorso(const data::HeartModel& model, const Config& cfg, const WholeHeartEp& heart,
@@ -65,35 +67,32 @@ public:
     leads_.leads.assign(ecg::kTwelveLeads.begin(), ecg::kTwelveLeads.end());
     leads_.source = "beatfield beat (dynamic: contracting heart, conductor moved per frame)";
   }
-  // One frame at the solid's displacement u (3 x solid nodes) and Vm on the EP nodes.
-  void record(double t_ms, const Eigen::Matrix3Xd& u, const Eigen::VectorXd& vm) {
-    forward_.move(motion_.motion(u));
-    const MovingTorsoForward::Cost& c = forward_.last_cost();
-    move_s_ += c.move_s, remesh_s_ += c.remesh_s, setup_s_ += c.setup_s;
-    kept_frames_ += c.layer_kept;
-    untangled_nodes_ = std::max(untangled_nodes_, c.untangle.nodes_changed);
-    untangle_change_mm_ = std::max(untangle_change_mm_, c.untangle.max_change_mm);
-    flat_cells_ = std::max(flat_cells_, c.untangle.flat_cells_left);
-    sac_held_nodes_ = std::max(sac_held_nodes_, c.sac_held_nodes);
-    unfolded_frames_ += c.unfold.attempts > 0;
-    unfold_nodes_ = std::max(unfold_nodes_, c.unfold.nodes_changed);
-    unfold_change_mm_ = std::max(unfold_change_mm_, c.unfold.max_change_mm);
-    const auto solve_start = std::chrono::steady_clock::now();
-    const TorsoForward::Frame f = forward_.solve(vm);
-    solve_s_ += seconds_since(solve_start);
-    solve_iterations_ += f.solve_iterations;
-    solve_iterations_max_ = std::max(solve_iterations_max_, f.solve_iterations);
-    const int k = static_cast<int>(leads_.mV.rows());
-    if (k == 0) leads_.t0_ms = t_ms;
-    leads_.mV.conservativeResize(k + 1, 12);
-    leads_.mV.row(k) = ecg::twelve_leads(f.electrodes_mV).transpose();
-    bspm_.write_frame(t_ms, {{"phi_mV", f.bspm_mV.transpose()}});
-    vm_frames_.write_frame(t_ms, {{"vm_mV", vm.transpose()}});
-    frames_.conservativeResize(f.bspm_mV.size(), k + 1);
-    frames_.col(k) = f.bspm_mV;
-    if (k % 10 == 0) ecg::write_ecg_csv(partial_leads_, leads_); // kept if the run stops
+  ~DynamicTorso() {
+    if (pending_.valid()) pending_.wait(); // a beat that stopped: its frame still writes
+  }
+  // Starts the frame at t_ms (the solid's displacement u, 3 x solid nodes; Vm on the EP nodes)
+  // once the one before has finished, on a second thread when `overlap`; Error (naming the
+  // frame's time) for a frame that failed, this one or the one before.
+  void start(double t_ms, Eigen::Matrix3Xd u, Eigen::VectorXd vm, bool overlap) {
+    wait();
+    pending_t_ms_ = t_ms;
+    pending_ =
+        std::async(overlap ? std::launch::async : std::launch::deferred,
+                   [this, t_ms, u = std::move(u), vm = std::move(vm)] { record(t_ms, u, vm); });
+    if (!overlap) wait();
+  }
+  // The frame under way finished; its Error rethrown with its time.
+  void wait() {
+    if (!pending_.valid()) return;
+    try {
+      pending_.get();
+    } catch (const Error& e) {
+      throw Error("the moving conductor failed at " + std::to_string(pending_t_ms_) +
+                  " ms: " + e.what());
+    }
   }
   void finish(const Config& cfg, RunFolder& run) {
+    wait();
     if (leads_.mV.rows() == 0) return;
     write_ecg_outputs(run, leads_, "dynamic (contracting heart)",
                       "beatfield beat: 12-lead ECG (" + model_.name + ", contracting heart)");
@@ -122,6 +121,35 @@ public:
   }
 
 private:
+  // One frame, on whichever thread.
+  void record(double t_ms, const Eigen::Matrix3Xd& u, const Eigen::VectorXd& vm) {
+    forward_.move(motion_.motion(u));
+    const MovingTorsoForward::Cost& c = forward_.last_cost();
+    move_s_ += c.move_s, remesh_s_ += c.remesh_s, setup_s_ += c.setup_s;
+    kept_frames_ += c.layer_kept;
+    untangled_nodes_ = std::max(untangled_nodes_, c.untangle.nodes_changed);
+    untangle_change_mm_ = std::max(untangle_change_mm_, c.untangle.max_change_mm);
+    flat_cells_ = std::max(flat_cells_, c.untangle.flat_cells_left);
+    sac_held_nodes_ = std::max(sac_held_nodes_, c.sac_held_nodes);
+    unfolded_frames_ += c.unfold.attempts > 0;
+    unfold_nodes_ = std::max(unfold_nodes_, c.unfold.nodes_changed);
+    unfold_change_mm_ = std::max(unfold_change_mm_, c.unfold.max_change_mm);
+    const auto solve_start = std::chrono::steady_clock::now();
+    const TorsoForward::Frame f = forward_.solve(vm);
+    solve_s_ += seconds_since(solve_start);
+    solve_iterations_ += f.solve_iterations;
+    solve_iterations_max_ = std::max(solve_iterations_max_, f.solve_iterations);
+    const int k = static_cast<int>(leads_.mV.rows());
+    if (k == 0) leads_.t0_ms = t_ms;
+    leads_.mV.conservativeResize(k + 1, 12);
+    leads_.mV.row(k) = ecg::twelve_leads(f.electrodes_mV).transpose();
+    bspm_.write_frame(t_ms, {{"phi_mV", f.bspm_mV.transpose()}});
+    vm_frames_.write_frame(t_ms, {{"vm_mV", vm.transpose()}});
+    frames_.conservativeResize(f.bspm_mV.size(), k + 1);
+    frames_.col(k) = f.bspm_mV;
+    if (k % 10 == 0) ecg::write_ecg_csv(partial_leads_, leads_); // kept if the run stops
+  }
+
   const data::HeartModel& model_;
   ConductorMotionMap motion_;
   MovingTorsoForward forward_;
@@ -141,6 +169,8 @@ private:
   int unfold_nodes_ = 0;        // most nodes smoothed in one frame
   double unfold_change_mm_ = 0; // largest displacement change by the unfolding
   int sac_held_nodes_ = 0;      // most passive surface nodes held off the sac in a frame
+  std::future<void> pending_;   // the frame under way
+  double pending_t_ms_ = 0;
 };
 
 // The 0D state the beat starts from: the elastance loop's periodic state where its atria start
@@ -423,8 +453,9 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     RunFolder::Stage stage(run, "torso_setup");
     torso = std::make_unique<DynamicTorso>(model, cfg, heart, located, imaged, run);
   }
-  auto record_ecg = [&](double t, const Eigen::Matrix3Xd& x) {
-    if (torso) torso->record(t, x - imaged.points, ep.potential_mV());
+  const bool overlap_torso = cfg.get_bool("beat.overlap_torso");
+  auto record_ecg = [&](double t, const Eigen::Matrix3Xd& x, bool overlap) {
+    if (torso) torso->start(t, x - imaged.points, ep.potential_mV(), overlap);
   };
   std::vector<mechanics::HemodynamicSample>& samples = record.samples;
   const double t_first = beat.time_ms();
@@ -440,12 +471,11 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     return std::fmod(t + 1e-6, every) < settings.dt_ms - 1e-9;
   };
   try {
-    if (on_grid(t_first, ecg_every)) record_ecg(t_first, solid.current_points());
+    if (on_grid(t_first, ecg_every)) record_ecg(t_first, solid.current_points(), false);
   } catch (const Error& e) {
-    throw Error("the moving conductor failed at " + std::to_string(t_first) +
-                " ms, after the passive inflation (an epicardium through the pericardial cavity "
-                "wall intersects it: is mech.pericardium none?): " +
-                e.what());
+    throw Error(std::string(e.what()) +
+                " (the first frame, after the passive inflation: an epicardium through the "
+                "pericardial cavity wall intersects it: is mech.pericardium none?)");
   }
   const double duration = cfg.get_double("beat.duration_ms"), period = loop.params().period_ms;
   const double heart_every = cfg.get_double("mech.output_every_ms"),
@@ -495,14 +525,15 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     if (due(heart_every)) report_beats(run, samples, period);
     if (checkpoint_every > 0 && due(checkpoint_every)) write_checkpoint();
     if (on_grid(t, ecg_every)) {
+      // The time the beat waits for the torso (with overlap_torso, for the frame before).
+      const auto frame_start = std::chrono::steady_clock::now();
       try {
-        const auto frame_start = std::chrono::steady_clock::now();
-        record_ecg(t, x);
-        cost.torso_s += seconds_since(frame_start);
+        record_ecg(t, x, overlap_torso);
       } catch (const Error& e) {
-        failure = "the moving conductor failed at step " + std::to_string(k + 1) + ": " + e.what();
-        break;
+        failure = e.what();
       }
+      cost.torso_s += seconds_since(frame_start);
+      if (!failure.empty()) break;
     }
     if (!quiet) { // a line per step: on the built-in heart a step takes seconds to minutes
       Eigen::Index lo = 0, hi = 0, top = 0;
@@ -533,7 +564,16 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   cost.factorizations = solid.factorizations() - factorizations_before;
   cost.factorization_s = solid.factorization_seconds() - factorization_s_before;
   report_beats(run, samples, period);
-  if (torso) torso->finish(cfg, run);
+  if (torso) {
+    const auto frame_start = std::chrono::steady_clock::now();
+    try {
+      torso->wait(); // the last frame
+    } catch (const Error& e) {
+      if (failure.empty()) failure = e.what();
+    }
+    cost.torso_s += seconds_since(frame_start);
+    torso->finish(cfg, run);
+  }
   // Where the solid is most compressed now and was over the run: a collapsing element is a first
   // suspect of a stall.
   const SolidSolver::JacobianMinimum lowest_J = solid.min_jacobian();

@@ -25,6 +25,7 @@ ReloadCache::ReloadCache(const Config& cfg, const std::string& model_hash) {
                                       {"beat", "movie_every_ms"},
                                       {"beat", "bspm_map_times_ms"},
                                       {"beat", "restart_from"},
+                                      {"beat", "overlap_torso"},
                                       {"beat", "reload_cache"}})
     if (key_.contains(section)) key_[section].erase(name);
   key_["model_hash"] = model_hash;

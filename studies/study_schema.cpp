@@ -92,6 +92,11 @@ const Schema& study_schema() {
                        "folder of cached calibrations (conductivities per model, dx, dt)"));
     s.add(number_setting("beat.duration_ms", 850.0, "ms", 1, 1e5,
                          "simulated time of the beat (one cycle by default)"));
+    s.add(flag_setting("beat.overlap_torso", true,
+                       "dynamic beat: each ECG frame's torso work (conductor move, layer remesh, "
+                       "forward solve) runs on a second thread while EP and mechanics go on to "
+                       "the next frame; the same leads, less wall time where either side leaves "
+                       "a core idle (single-threaded solves, TetGen, METIS)"));
     s.add(flag_setting("beat.reload_cache", true,
                        "reuse the state after the passive inflation from ep.cache_dir/reload when "
                        "the model, EP, mechanics and beat settings are the same (the inflation "

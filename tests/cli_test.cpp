@@ -502,8 +502,9 @@ TEST(Cli, PaceWithStrongTroponinCouplingWritesTheCoupledTwitch) {
 // fires at 0 ms): the heart solid and circulation, the moving conductor (carried layer, kept
 // factorization) and the outputs, end to end from the command line; an ECG and BSPM frame every
 // 4 ms (none at the last step, 26 ms, off that grid). Then a restart from the checkpoint at 26 ms
-// to 34 ms, whose ECG goes on on the same grid (28 and 32 ms). A regression of the pipeline, not
-// of a whole beat (that takes half an hour here).
+// to 34 ms, whose ECG goes on on the same grid (28 and 32 ms), with the torso's frames on a second
+// thread (the default) and in turn. A regression of the pipeline, not of a whole beat (that takes
+// half an hour here).
 TEST(Cli, DynamicBeatOnTheCoarseModelMovesTheConductorEveryFrame) {
   const auto dir = beatfield::test::temp_dir("cli");
   const auto out = dir / "dynamic";
@@ -574,4 +575,23 @@ TEST(Cli, DynamicBeatOnTheCoarseModelMovesTheConductorEveryFrame) {
   // The P wave still rising in II from where the first run left it.
   EXPECT_GT(ecg_again.mV(0, II), ecg.mV(6, II));
   EXPECT_GT(ecg_again.mV(1, II), ecg_again.mV(0, II));
+
+  // The torso's frames on the beat's own thread, one after the other, to the first frame (28
+  // ms): the same body-surface potentials to round-off (nothing of the torso feeds back into the
+  // beat; the two only share the cores, and BLAS threads split the factorizations differently).
+  const auto in_turn = dir / "in_turn";
+  ASSERT_EQ(run("beat --quiet --study " + std::string(BEATFIELD_SOURCE_DIR) +
+                    "/docs/studies/dynamic-coarse.toml --set model.cache_dir=" + cache +
+                    " --set ep.cache_dir=" + cache +
+                    " --set beat.restart_from=" + (out / "checkpoint.h5").string() +
+                    " --set beat.duration_ms=28 --set beat.overlap_torso=false --out " +
+                    in_turn.string(),
+                dir / "log_in_turn.txt"),
+            0)
+      << beatfield::test::read_text(dir / "log_in_turn.txt");
+  const beatfield::io::XdmfReader bspm_in_turn(in_turn / "bspm.xdmf");
+  ASSERT_EQ(bspm_in_turn.frames(), 1);
+  const Eigen::MatrixXd phi = bspm_again.field(0, "phi_mV");
+  EXPECT_LE((bspm_in_turn.field(0, "phi_mV") - phi).cwiseAbs().maxCoeff(),
+            1e-9 * phi.cwiseAbs().maxCoeff());
 }

@@ -1,6 +1,7 @@
 #include "core/io/state_file.hpp"
 
 #include "core/error.hpp"
+#include "core/io/hdf5_lock.hpp"
 
 #include <hdf5.h>
 
@@ -28,6 +29,7 @@ std::vector<std::string> StateArrays::keys() const {
 }
 
 void StateArrays::write(const std::filesystem::path& file) const {
+  const std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
   const std::filesystem::path part = file.string() + ".part";
   const hid_t h5 = H5Fcreate(part.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (h5 < 0) throw FileError(part, "cannot create the state file");
@@ -50,6 +52,7 @@ void StateArrays::write(const std::filesystem::path& file) const {
 
 StateArrays StateArrays::read(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file)) throw FileError(file, "no such state file");
+  const std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
   const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (h5 < 0) throw FileError(file, "not an HDF5 state file");
   StateArrays out;

@@ -1,6 +1,7 @@
 #include "core/io/xdmf.hpp"
 
 #include "core/error.hpp"
+#include "core/io/hdf5_lock.hpp"
 
 #include <hdf5.h>
 #include <pugixml.hpp>
@@ -68,6 +69,7 @@ XdmfWriter::XdmfWriter(const std::filesystem::path& xdmf, const Eigen::Matrix3Xd
   topology_name(nodes_per_cell_);
   if (static_cast<int>(labels.size()) != num_cells_)
     throw Error("XDMF: one label per cell is required");
+  const std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
   h5_id_ = H5Fcreate(h5_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (h5_id_ < 0) throw FileError(h5_, "cannot be created");
   const Eigen::Matrix<int32_t, Eigen::Dynamic, Eigen::Dynamic> topo = cells.cast<int32_t>();
@@ -86,11 +88,13 @@ XdmfWriter::XdmfWriter(const std::filesystem::path& xdmf, const Eigen::Matrix3Xd
 }
 
 XdmfWriter::~XdmfWriter() {
+  const std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
   if (h5_id_ >= 0) H5Fclose(h5_id_);
 }
 
 void XdmfWriter::write_frame(double time, const FieldMap& point_fields, const FieldMap& cell_fields,
                              const Eigen::Matrix3Xd* points) {
+  const std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
   const std::string h5name = h5_.filename().string();
   const std::string frame = std::to_string(frames_);
   std::string geometry_path = "/geometry/initial";
@@ -147,6 +151,7 @@ Eigen::MatrixXd read_item(const std::filesystem::path& xdmf, const pugi::xml_nod
   };
   trim(name), trim(path);
   const std::filesystem::path h5 = xdmf.parent_path() / name;
+  const std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
   H5E_auto2_t func;
   void* data;
   H5Eget_auto2(H5E_DEFAULT, &func, &data);
