@@ -4,6 +4,11 @@
 #include "core/fe_operators.hpp"
 
 namespace beatfield {
+namespace {
+// A held node's penalty in units of its own stiffness: held to 1e-8 of the neighbours'
+// differences.
+constexpr double kHoldPenalty = 1e8;
+} // namespace
 
 HarmonicExtension::HarmonicExtension(const TetMesh& mesh, std::vector<int> fixed_nodes)
     : num_nodes_(mesh.num_points()), fixed_nodes_(std::move(fixed_nodes)) {
@@ -57,18 +62,15 @@ void HarmonicExtension::hold(const std::vector<int>& held_nodes) {
                   " is fixed or in no cell, so it cannot be held");
   // Each diagonal is set from the assembled one, so a set of held nodes factorizes to the same
   // bits whatever was held before.
-  for (size_t k = 0; k < held_nodes_.size(); ++k) {
-    const int i = free_index_[held_nodes_[k]];
+  for (const int node : held_nodes_) {
+    const int i = free_index_[node];
     operator_.coeffRef(i, i) = diagonal_[i];
   }
-  held_nodes_.clear(), penalty_.clear();
   for (const int node : held_nodes) {
     const int i = free_index_[node];
-    // 1e8 times the node's own stiffness: held to 1e-8 of the neighbours' differences.
-    const double penalty = 1e8 * diagonal_[i];
-    operator_.coeffRef(i, i) = diagonal_[i] + penalty;
-    held_nodes_.push_back(node), penalty_.push_back(penalty);
+    operator_.coeffRef(i, i) = diagonal_[i] + kHoldPenalty * diagonal_[i];
   }
+  held_nodes_ = held_nodes;
   solver_->factorize(operator_);
 }
 
@@ -86,8 +88,10 @@ Eigen::MatrixXd HarmonicExtension::apply(const Eigen::MatrixXd& values,
   Eigen::VectorXd x;
   for (int r = 0; r < values.rows(); ++r) {
     Eigen::VectorXd b = -(coupling_ * u.row(r).transpose());
-    for (size_t k = 0; k < held_nodes_.size(); ++k)
-      b[free_index_[held_nodes_[k]]] += penalty_[k] * held_values(r, static_cast<Eigen::Index>(k));
+    for (size_t k = 0; k < held_nodes_.size(); ++k) {
+      const int i = free_index_[held_nodes_[k]];
+      b[i] += kHoldPenalty * diagonal_[i] * held_values(r, static_cast<Eigen::Index>(k));
+    }
     solver_->solve(b, x);
     for (int i = 0; i < num_nodes_; ++i)
       if (free_index_[i] >= 0) u(r, i) = x[free_index_[i]];

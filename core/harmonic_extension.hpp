@@ -25,7 +25,6 @@ public:
   Eigen::MatrixXd apply(const Eigen::MatrixXd& values,
                         const Eigen::MatrixXd& held_values = Eigen::MatrixXd()) const;
   const std::vector<int>& fixed_nodes() const { return fixed_nodes_; }
-  const std::vector<int>& held_nodes() const { return held_nodes_; }
 
 private:
   int num_nodes_;
@@ -33,7 +32,6 @@ private:
   std::vector<int> free_index_; // node -> unknown, -1 for fixed and unused nodes
   SparseMatrix operator_;       // K_ff, with the held nodes' penalties
   Eigen::VectorXd diagonal_;    // K_ff's assembled diagonal
-  std::vector<double> penalty_; // per held node, added to its diagonal
   SparseMatrix coupling_;       // K_fc: free rows, node columns (fixed ones only non-zero)
   std::unique_ptr<LinearSolver> solver_;
 };

@@ -75,21 +75,20 @@ public:
   // frame's time) for a frame that failed, this one or the one before.
   void start(double t_ms, Eigen::Matrix3Xd u, Eigen::VectorXd vm, bool overlap) {
     wait();
-    pending_t_ms_ = t_ms;
-    pending_ =
-        std::async(overlap ? std::launch::async : std::launch::deferred,
-                   [this, t_ms, u = std::move(u), vm = std::move(vm)] { record(t_ms, u, vm); });
+    pending_ = std::async(overlap ? std::launch::async : std::launch::deferred,
+                          [this, t_ms, u = std::move(u), vm = std::move(vm)] {
+                            try {
+                              record(t_ms, u, vm);
+                            } catch (const Error& e) {
+                              throw Error("the moving conductor failed at " + std::to_string(t_ms) +
+                                          " ms: " + e.what());
+                            }
+                          });
     if (!overlap) wait();
   }
-  // The frame under way finished; its Error rethrown with its time.
+  // The frame under way finished; its Error rethrown.
   void wait() {
-    if (!pending_.valid()) return;
-    try {
-      pending_.get();
-    } catch (const Error& e) {
-      throw Error("the moving conductor failed at " + std::to_string(pending_t_ms_) +
-                  " ms: " + e.what());
-    }
+    if (pending_.valid()) pending_.get();
   }
   void finish(const Config& cfg, RunFolder& run) {
     wait();
@@ -170,7 +169,6 @@ private:
   double unfold_change_mm_ = 0; // largest displacement change by the unfolding
   int sac_held_nodes_ = 0;      // most passive surface nodes held off the sac in a frame
   std::future<void> pending_;   // the frame under way
-  double pending_t_ms_ = 0;
 };
 
 // The 0D state the beat starts from: the elastance loop's periodic state where its atria start

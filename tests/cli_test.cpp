@@ -509,12 +509,15 @@ TEST(Cli, DynamicBeatOnTheCoarseModelMovesTheConductorEveryFrame) {
   const auto dir = beatfield::test::temp_dir("cli");
   const auto out = dir / "dynamic";
   const std::string cache = BEATFIELD_TEST_CACHE;
-  ASSERT_EQ(run("beat --quiet --study " + std::string(BEATFIELD_SOURCE_DIR) +
-                    "/docs/studies/dynamic-coarse.toml --set model.cache_dir=" + cache +
-                    " --set ep.cache_dir=" + cache + " --set beat.duration_ms=26 --out " +
-                    out.string(),
-                dir / "log.txt"),
-            0)
+  // The shipped study with `settings` into `folder`; its log beside the folders.
+  auto coarse_beat = [&](const std::string& settings, const std::filesystem::path& folder,
+                         const std::filesystem::path& log) {
+    return run("beat --quiet --study " + std::string(BEATFIELD_SOURCE_DIR) +
+                   "/docs/studies/dynamic-coarse.toml --set model.cache_dir=" + cache +
+                   " --set ep.cache_dir=" + cache + " " + settings + " --out " + folder.string(),
+               log);
+  };
+  ASSERT_EQ(coarse_beat("--set beat.duration_ms=26", out, dir / "log.txt"), 0)
       << beatfield::test::read_text(dir / "log.txt");
   const auto m = json_of(out / "metrics.json");
   EXPECT_EQ(m["step_cuts"].get<int>(), 0);
@@ -556,13 +559,8 @@ TEST(Cli, DynamicBeatOnTheCoarseModelMovesTheConductorEveryFrame) {
   EXPECT_GT(ecg.mV(6, II), ecg.mV(6, I));
 
   const auto again = dir / "restarted";
-  ASSERT_EQ(run("beat --quiet --study " + std::string(BEATFIELD_SOURCE_DIR) +
-                    "/docs/studies/dynamic-coarse.toml --set model.cache_dir=" + cache +
-                    " --set ep.cache_dir=" + cache +
-                    " --set beat.restart_from=" + (out / "checkpoint.h5").string() +
-                    " --set beat.duration_ms=34 --out " + again.string(),
-                dir / "log_restart.txt"),
-            0)
+  const std::string restart = "--set beat.restart_from=" + (out / "checkpoint.h5").string();
+  ASSERT_EQ(coarse_beat(restart + " --set beat.duration_ms=34", again, dir / "log_restart.txt"), 0)
       << beatfield::test::read_text(dir / "log_restart.txt");
   const beatfield::io::XdmfReader bspm_again(again / "bspm.xdmf");
   ASSERT_EQ(bspm_again.frames(), 2);
@@ -580,13 +578,8 @@ TEST(Cli, DynamicBeatOnTheCoarseModelMovesTheConductorEveryFrame) {
   // ms): the same body-surface potentials to round-off (nothing of the torso feeds back into the
   // beat; the two only share the cores, and BLAS threads split the factorizations differently).
   const auto in_turn = dir / "in_turn";
-  ASSERT_EQ(run("beat --quiet --study " + std::string(BEATFIELD_SOURCE_DIR) +
-                    "/docs/studies/dynamic-coarse.toml --set model.cache_dir=" + cache +
-                    " --set ep.cache_dir=" + cache +
-                    " --set beat.restart_from=" + (out / "checkpoint.h5").string() +
-                    " --set beat.duration_ms=28 --set beat.overlap_torso=false --out " +
-                    in_turn.string(),
-                dir / "log_in_turn.txt"),
+  ASSERT_EQ(coarse_beat(restart + " --set beat.duration_ms=28 --set beat.overlap_torso=false",
+                        in_turn, dir / "log_in_turn.txt"),
             0)
       << beatfield::test::read_text(dir / "log_in_turn.txt");
   const beatfield::io::XdmfReader bspm_in_turn(in_turn / "bspm.xdmf");
