@@ -15,6 +15,8 @@
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <array>
 
 namespace beatfield::data {
 namespace {
@@ -66,6 +68,8 @@ struct ImportedGeometry::Index {
     Eigen::AlignedBox3d box;
   };
   std::vector<Region> regions; // walls first (LV, RV, LA, RA), then blood pools
+  // One per label of the model at most (data/model_labels.hpp): a query sorts them on the stack.
+  static constexpr std::size_t kMaxRegions = 16;
 };
 
 HeartSurfaces read_heart_surfaces(const std::map<std::string, std::filesystem::path>& files) {
@@ -151,6 +155,9 @@ ImportedGeometry::ImportedGeometry(const HeartSurfaces& heart, const TorsoShape&
       if (c != outer) blood.box.extend(boxes[c]);
     index_->regions.push_back(std::move(blood));
   }
+  if (index_->regions.size() > Index::kMaxRegions)
+    throw Error("model import: " + std::to_string(index_->regions.size()) +
+                " heart regions, more than the labels of a model");
   for (auto& r : index_->regions) { // after the moves: the trees point into the meshes
     r.tree = std::make_unique<Tree>(faces(r.mesh).first, faces(r.mesh).second, r.mesh);
     r.tree->accelerate_distance_queries();
@@ -199,7 +206,6 @@ int ImportedGeometry::heart_region(const Eigen::Vector3d& p, double* distance) c
   *distance = 1e300;
   if (source_box_.exteriorDistance(p) > far) return kOutside;
   for (const auto& r : index_->regions) {
-    if (r.box.exteriorDistance(p) > far) continue;
     if (r.box.contains(p) && (*r.inside)(q) == CGAL::ON_BOUNDED_SIDE) {
       if (is_atrial(r.label)) // atrial tissue next to a ventricular wall: the passive annulus
         for (const auto& v : index_->regions)
@@ -208,8 +214,19 @@ int ImportedGeometry::heart_region(const Eigen::Vector3d& p, double* distance) c
             return kValvePlane;
       return r.label;
     }
-    *distance = std::min(*distance, std::sqrt(CGAL::to_double(r.tree->squared_distance(q))));
   }
+  // Outside them all: the nearest surface, nearest boxes first, so that a box no nearer than the
+  // distance found (a surface's distance is never below its box's) costs no closest-point query
+  // (they were two thirds of a model import).
+  std::array<std::pair<double, const Index::Region*>, Index::kMaxRegions> near;
+  std::size_t count = 0;
+  for (const auto& r : index_->regions)
+    if (const double box = r.box.exteriorDistance(p); box <= far) near[count++] = {box, &r};
+  std::sort(near.begin(), near.begin() + count,
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (std::size_t k = 0; k < count && near[k].first < *distance; ++k)
+    *distance =
+        std::min(*distance, std::sqrt(CGAL::to_double(near[k].second->tree->squared_distance(q))));
   return kOutside;
 }
 

@@ -17,8 +17,11 @@
 namespace beatfield {
 namespace {
 
-Config settings(std::vector<std::string> extra) {
-  extra.push_back("ep.cache_dir=" + test::temp_dir("paced").string());
+// With a fresh cell cache, or the tests' shared one (the whole-heart runs: their paced cells are
+// the CLI beats' too).
+Config settings(std::vector<std::string> extra, bool shared_cache = false) {
+  extra.push_back("ep.cache_dir=" + (shared_cache ? std::string(BEATFIELD_TEST_CACHE)
+                                                  : test::temp_dir("paced").string()));
   return Config::resolve(study_schema(), "", extra);
 }
 
@@ -105,7 +108,8 @@ TEST(WholeHeartEp, HeightFractionSpreadsTheVentriclesFromApexToTop) {
 TEST(WholeHeartEp, OrdVentriclesAndCourtemancheAtriaActivateTheCoarseHeart) {
   const Config cfg =
       settings({"model.preset=coarse", std::string("model.cache_dir=") + BEATFIELD_TEST_CACHE,
-                "ep.model=ord-epi", "ep.atrial_model=courtemanche", "ep.dt_ms=0.05"});
+                "ep.model=ord-epi", "ep.atrial_model=courtemanche", "ep.dt_ms=0.05"},
+               true);
   const data::HeartModel model = cached_model(cfg, true);
   WholeHeartEp heart(model, cfg);
   ep::MonodomainSolver& solver = heart.solver();
@@ -149,7 +153,8 @@ TEST(WholeHeartEp, FastEndocardialLayerSpreadsTheRootSitesFasterThanTheTissueCon
   const Config cfg =
       settings({"model.preset=coarse", std::string("model.cache_dir=") + BEATFIELD_TEST_CACHE,
                 "ep.model=ord-epi", "ep.dt_ms=0.05", "beat.av_delay_ms=120",
-                "ep.fast_endocardial_cv_mm_per_s=2000", "ep.fast_endocardial_height=0.9"});
+                "ep.fast_endocardial_cv_mm_per_s=2000", "ep.fast_endocardial_height=0.9"},
+               true);
   const data::HeartModel model = cached_model(cfg, true);
   WholeHeartEp heart(model, cfg);
   EXPECT_GT(heart.fast_endocardial_cells(), 1000);
