@@ -5,6 +5,7 @@
 #include "core/quadrature.hpp"
 #include "core/shape_functions.hpp"
 #include "core/stopwatch.hpp"
+#include "mechanics/newton_progress.hpp"
 #include "mechanics/pericardial_contact.hpp"
 #include "mechanics/surface_integrals.hpp"
 
@@ -470,15 +471,13 @@ NewtonReport SolidSolver::newton(const EvaluationFunction& eval, const VolumeCou
     dp = S.partialPivLu().solve(-ev.volume_residual - ev.volume_gradient.transpose() * du);
     du += B * dp;
   };
-  // Progress: the residual halving from its last mark, counted from the first step on (the start
-  // may be lower: a coupled step starts at the last equilibrium and its first pressure step
-  // loads it).
-  double r = merit(ev), best = std::numeric_limits<double>::infinity();
-  int best_iteration = 1;
+  double r = merit(ev);
+  NewtonProgress progress(options_.max_stalled_iterations, options_.divergence_factor,
+                          options_.max_diverging_iterations);
   Eigen::VectorXd du, dp;
   AndersonAcceleration anderson(options_.anderson_depth);
   for (int it = 0;; ++it) {
-    if (it >= 1 && r < 0.5 * best) best = r, best_iteration = it;
+    const std::string stop = progress.update(it, r);
     rep.iterations = it;
     rep.residual_norm = ev.residual.norm();
     if (options_.verbose) {
@@ -504,10 +503,7 @@ NewtonReport SolidSolver::newton(const EvaluationFunction& eval, const VolumeCou
       }
       return rep;
     }
-    if (it - best_iteration >= options_.max_stalled_iterations)
-      return failed("Newton stalled: " + std::to_string(it - best_iteration) +
-                    " iterations without halving the residual from " + std::to_string(best) +
-                    " times the tolerance");
+    if (!stop.empty()) return failed(stop);
     if (it == options_.max_iterations)
       return failed("Newton did not converge in " + std::to_string(it) + " iterations (residual " +
                     std::to_string(rep.residual_norm) + " mN)");

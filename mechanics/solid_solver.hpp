@@ -19,6 +19,10 @@ struct NewtonOptions {
   // Newton gives up when this many iterations do not halve the residual (cycling near a nearly
   // singular tangent): the caller's step cut then comes sooner.
   int max_stalled_iterations = 8;
+  // Newton gives up when the residual stays above divergence_factor times its lowest since the
+  // first step for this many iterations in a row (mechanics/newton_progress.hpp).
+  double divergence_factor = 10;
+  int max_diverging_iterations = 3;
   int line_search_halvings = 6;
   // A step is halved when it inverts an element or multiplies the residual norm by more than this
   // (a monotone residual test stalls Newton on bending under a stiff volumetric penalty).
