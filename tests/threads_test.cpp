@@ -1,9 +1,8 @@
 // The OpenMP loops give the one-thread result on two threads. ctest runs every test on one thread
 // (tests/CMakeLists.txt: two tests share the two cores), so these tests set two threads
 // themselves: the threaded paths stay checked.
-#include "core/fe_operators.hpp"
+#include "ep/ionic_model.hpp"
 #include "ep/monodomain.hpp"
-#include "ep/single_cell.hpp"
 #include "ep/tissue_conductivity.hpp"
 #include "mechanics/solid_solver.hpp"
 #include "test_helpers.hpp"
@@ -82,7 +81,7 @@ TEST(Threads, MonodomainWaveAgrees) {
     solver.advance_to(30);
     return Eigen::VectorXd(solver.potential_mV());
   });
-  ASSERT_GT(one.maxCoeff(), 0); // the wave is on the strand
+  ASSERT_GT(one.maxCoeff(), 0); // the wave is in the slab
   EXPECT_LE((one - two).cwiseAbs().maxCoeff(), 1e-9);
 }
 

@@ -17,11 +17,18 @@
 namespace beatfield {
 namespace {
 
-// With a fresh cell cache, or the tests' shared one (the whole-heart runs: their paced cells are
-// the CLI beats' too).
-Config settings(std::vector<std::string> extra, bool shared_cache = false) {
-  extra.push_back("ep.cache_dir=" + (shared_cache ? std::string(BEATFIELD_TEST_CACHE)
-                                                  : test::temp_dir("paced").string()));
+// With a fresh cell cache: the cell tests check the caching itself.
+Config settings(std::vector<std::string> extra) {
+  extra.push_back("ep.cache_dir=" + test::temp_dir("paced").string());
+  return Config::resolve(study_schema(), "", extra);
+}
+
+// The coarse model with the tests' shared model and cell caches (the whole-heart runs' paced
+// cells are the CLI beats' too).
+Config coarse_heart_settings(std::vector<std::string> extra) {
+  for (const char* key : {"model.cache_dir=", "ep.cache_dir="})
+    extra.push_back(key + std::string(BEATFIELD_TEST_CACHE));
+  extra.push_back("model.preset=coarse");
   return Config::resolve(study_schema(), "", extra);
 }
 
@@ -74,8 +81,7 @@ TEST(PacedCells, ApexGksFactorShortensApd90ByTheSetFraction) {
 }
 
 TEST(WholeHeartEp, HeightFractionSpreadsTheVentriclesFromApexToTop) {
-  const Config cfg =
-      settings({"model.preset=coarse", std::string("model.cache_dir=") + BEATFIELD_TEST_CACHE});
+  const Config cfg = coarse_heart_settings({});
   const data::HeartModel model = cached_model(cfg, true);
   const std::vector<double> h = ventricular_height_fraction(model);
   const auto& chamber = model.ep.point_data.at("chamber");
@@ -107,9 +113,7 @@ TEST(WholeHeartEp, HeightFractionSpreadsTheVentriclesFromApexToTop) {
 
 TEST(WholeHeartEp, OrdVentriclesAndCourtemancheAtriaActivateTheCoarseHeart) {
   const Config cfg =
-      settings({"model.preset=coarse", std::string("model.cache_dir=") + BEATFIELD_TEST_CACHE,
-                "ep.model=ord-epi", "ep.atrial_model=courtemanche", "ep.dt_ms=0.05"},
-               true);
+      coarse_heart_settings({"ep.model=ord-epi", "ep.atrial_model=courtemanche", "ep.dt_ms=0.05"});
   const data::HeartModel model = cached_model(cfg, true);
   WholeHeartEp heart(model, cfg);
   ep::MonodomainSolver& solver = heart.solver();
@@ -150,11 +154,9 @@ TEST(WholeHeartEp, OrdVentriclesAndCourtemancheAtriaActivateTheCoarseHeart) {
 
 TEST(WholeHeartEp, FastEndocardialLayerSpreadsTheRootSitesFasterThanTheTissueConducts) {
   const double av = 120, until = av + 45;
-  const Config cfg =
-      settings({"model.preset=coarse", std::string("model.cache_dir=") + BEATFIELD_TEST_CACHE,
-                "ep.model=ord-epi", "ep.dt_ms=0.05", "beat.av_delay_ms=120",
-                "ep.fast_endocardial_cv_mm_per_s=2000", "ep.fast_endocardial_height=0.9"},
-               true);
+  const Config cfg = coarse_heart_settings(
+      {"ep.model=ord-epi", "ep.dt_ms=0.05", "beat.av_delay_ms=120",
+       "ep.fast_endocardial_cv_mm_per_s=2000", "ep.fast_endocardial_height=0.9"});
   const data::HeartModel model = cached_model(cfg, true);
   WholeHeartEp heart(model, cfg);
   EXPECT_GT(heart.fast_endocardial_cells(), 1000);
