@@ -14,16 +14,18 @@
 namespace beatfield {
 namespace {
 
-// Every numeric factorization allocates its LU anew (hundreds of MB on the heart). glibc serves
-// blocks that large by mmap and unmaps them on free, so each factorization page-faults its whole
-// workspace in again (zeroed pages): on the Land beam that was 60% of the run (102 s against
-// 43 s). Heap memory kept after free is reused instead.
+// Every numeric factorization allocates its LU anew (1.1 GB on the coarse heart). glibc serves
+// blocks that large by mmap, and returns freed memory at the heap's top to the system once it
+// exceeds the trim threshold, so a factorization page-faulted its workspace in again (zeroed
+// pages): on the Land beam 60% of the run (102 s against 43 s); on the coarse heart's unloading,
+// with a 1 GB threshold, 7.2 M page faults and 103 s of system time against 1.8 M and 48 s with
+// trimming off. Freed heap memory is kept and reused instead.
 void keep_freed_memory() {
 #if defined(__GLIBC__)
   static std::once_flag once;
   std::call_once(once, [] {
-    mallopt(M_MMAP_MAX, 0);             // large blocks from the heap, not fresh mappings
-    mallopt(M_TRIM_THRESHOLD, 1 << 30); // freed memory stays with the process (up to 1 GB)
+    mallopt(M_MMAP_MAX, 0);        // large blocks from the heap, not fresh mappings
+    mallopt(M_TRIM_THRESHOLD, -1); // freed memory stays with the process
   });
 #endif
 }

@@ -24,9 +24,22 @@
 #include <cstdio>
 #include <functional>
 #include <omp.h>
+#include <sys/resource.h>
 
 namespace beatfield {
 namespace {
+
+// The process's minor page faults so far and its peak resident memory (GB): what re-allocated
+// factorizations cost in the kernel, and what a preset needs.
+struct ProcessMemory {
+  long minor_faults = 0;
+  double peak_resident_gb = 0;
+};
+ProcessMemory process_memory() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return {u.ru_minflt, static_cast<double>(u.ru_maxrss) / (1024.0 * 1024.0)}; // maxrss in kB
+}
 
 // Assembly and solver figures for a Laplacian-plus-mass system (the implicit diffusion operator)
 // on a unit-spaced box of n^3 cubes.
@@ -311,17 +324,21 @@ void bench_beat(const Config& cfg, bool torso, RunFolder& run, bool quiet) {
   RunFolder beat_run(torso ? "beat-dynamic" : "beat-mechanics", run.path() / ("beat-" + preset),
                      command_line());
   beat_run.set_config(cfg);
+  const long faults_before = process_memory().minor_faults;
   const CoupledBeatCost c = run_coupled_beat(cfg, beat_run, quiet, torso);
   beat_run.finish("completed");
+  const ProcessMemory memory = process_memory();
+  const long faults = memory.minor_faults - faults_before;
   const double ms = std::max(1e-9, c.simulated_ms);
   std::printf(
       "  beat on %s (%g ms simulated at mech.dt_ms %g, %s): reload %.1f s; per simulated ms "
       "EP %.2f s, tension %.2f s, mechanics %.2f s, circulation %.3f s, torso %.2f s; "
-      "%.1f Newton iterations per ms, %ld factorizations (%.1f s of the mechanics)\n",
+      "%.1f Newton iterations per ms, %ld factorizations (%.1f s of the mechanics); %ld page "
+      "faults, peak resident %.1f GB\n",
       preset.c_str(), c.simulated_ms, cfg.get_double("mech.dt_ms"),
       torso ? "with the moving torso" : "no torso", c.reload_s, c.ep_s / ms, c.tension_s / ms,
       c.mechanics_s / ms, c.circulation_s / ms, c.torso_s / ms, c.newton_iterations / ms,
-      c.factorizations, c.factorization_s);
+      c.factorizations, c.factorization_s, faults, memory.peak_resident_gb);
   const std::string tag = "beat_" + preset + "_";
   run.set_metrics({{tag + "reload_s", c.reload_s},
                    {tag + "ep_s_per_ms", c.ep_s / ms},
@@ -331,7 +348,9 @@ void bench_beat(const Config& cfg, bool torso, RunFolder& run, bool quiet) {
                    {tag + "torso_s_per_ms", c.torso_s / ms},
                    {tag + "newton_iterations_per_ms", c.newton_iterations / ms},
                    {tag + "factorizations", static_cast<double>(c.factorizations)},
-                   {tag + "factorization_s", c.factorization_s}});
+                   {tag + "factorization_s", c.factorization_s},
+                   {tag + "page_faults", static_cast<double>(faults)},
+                   {tag + "peak_resident_gb", memory.peak_resident_gb}});
 }
 
 } // namespace

@@ -5,13 +5,8 @@
 #include "studies/commands.hpp"
 
 #include <iostream>
-#include <malloc.h>
 
 int main(int argc, char** argv) {
-  // Sparse factorizations allocate and free tens of MB every Newton iteration; keeping freed
-  // memory in the heap avoids re-faulting those pages (it halved the system time of mech runs).
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   beatfield::set_command_line(argc, argv);
   CLI::App app{"beatfield: ECG forward modelling with a deforming heart in a torso"};
   app.set_version_flag("--version",
