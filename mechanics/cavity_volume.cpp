@@ -3,6 +3,7 @@
 #include "core/error.hpp"
 #include "mechanics/surface_integrals.hpp"
 
+#include <algorithm>
 #include <map>
 
 namespace beatfield {
@@ -17,38 +18,64 @@ IndexMatrix reversed_triangles(const IndexMatrix& t) {
 
 namespace {
 
-using LidEdges = std::map<int, std::pair<int, int>>; // rim vertex -> (next vertex, midpoint)
+struct LidEdge {
+  int from, to, mid; // in the lid's orientation
+};
 
-// One flat fan lid per closed loop of `next` (in the lid's orientation), centred at the mean of
-// the loop's vertices, appended to the cavity.
-void add_fan_lids(const LidEdges& next, CavitySurface& cavity,
+// The lid edges as closed simple loops. A rim that touches itself at a vertex (two openings
+// sharing a node: the default preset's LA has one) is split there, one loop per opening; keyed by
+// vertex, one of its two edges was lost and the fan covered neither opening (+26 mL on that LA).
+std::vector<std::vector<LidEdge>> simple_loops(const std::vector<LidEdge>& edges) {
+  std::multimap<int, size_t> leaving;
+  for (size_t e = 0; e < edges.size(); ++e) leaving.emplace(edges[e].from, e);
+  std::vector<char> used(edges.size(), 0);
+  std::vector<std::vector<LidEdge>> loops;
+  for (size_t first = 0; first < edges.size(); ++first) {
+    if (used[first]) continue;
+    std::vector<LidEdge> path;
+    std::map<int, size_t> position; // vertex -> the path's edge leaving it
+    for (size_t e = first;;) {
+      used[e] = 1;
+      position[edges[e].from] = path.size();
+      path.push_back(edges[e]);
+      const int v = edges[e].to;
+      if (const auto at = position.find(v); at != position.end()) { // a loop closes at v
+        const size_t k = at->second;
+        for (size_t j = k; j < path.size(); ++j) position.erase(path[j].from);
+        loops.emplace_back(path.begin() + static_cast<std::ptrdiff_t>(k), path.end());
+        path.resize(k);
+        if (path.empty()) break;
+      }
+      const auto [begin, end] = leaving.equal_range(v);
+      const auto next = std::find_if(begin, end, [&](const auto& l) { return !used[l.second]; });
+      if (next == end) throw Error("cavity: the wall's boundary is not a set of closed loops");
+      e = next->second;
+    }
+  }
+  return loops;
+}
+
+// One flat fan lid per closed loop of the lid edges, centred at the mean of the loop's vertices,
+// appended to the cavity.
+void add_fan_lids(const std::vector<LidEdge>& edges, CavitySurface& cavity,
                   std::vector<Eigen::Matrix<int, 6, 1>>& tris) {
   const int num_mesh_points = cavity.num_mesh_points;
-  std::map<int, bool> done;
-  for (const auto& [start, unused] : next) {
-    if (done[start]) continue;
-    std::vector<int> loop;
-    for (int n = start; !done[n]; n = next.at(n).first) {
-      if (!next.count(n)) throw Error("cavity: the wall's boundary is not a set of closed loops");
-      done[n] = true;
-      loop.push_back(n);
-    }
+  for (const std::vector<LidEdge>& loop : simple_loops(edges)) {
     const int centre = num_mesh_points + static_cast<int>(cavity.virtual_nodes.size());
     std::vector<std::pair<int, double>> mean;
-    for (int n : loop) mean.push_back({n, 1.0 / loop.size()});
+    for (const LidEdge& e : loop) mean.push_back({e.from, 1.0 / loop.size()});
     cavity.virtual_nodes.push_back(mean);
     std::map<int, int> spoke; // rim vertex -> virtual midpoint of its spoke to the centre
-    for (int n : loop) {
-      spoke[n] = num_mesh_points + static_cast<int>(cavity.virtual_nodes.size());
+    for (const LidEdge& e : loop) {
+      spoke[e.from] = num_mesh_points + static_cast<int>(cavity.virtual_nodes.size());
       auto half = mean;
       for (auto& [m, w] : half) w *= 0.5;
-      half.push_back({n, 0.5});
+      half.push_back({e.from, 0.5});
       cavity.virtual_nodes.push_back(half);
     }
-    for (int n : loop) {
-      const auto [to, mid] = next.at(n);
+    for (const LidEdge& e : loop) {
       Eigen::Matrix<int, 6, 1> t;
-      t << n, to, centre, mid, spoke[to], spoke[n];
+      t << e.from, e.to, centre, e.mid, spoke[e.to], spoke[e.from];
       tris.push_back(t);
     }
   }
@@ -78,10 +105,10 @@ CavitySurface close_cavity(const IndexMatrix& wall, int num_mesh_points) {
   std::map<std::pair<int, int>, int> directed; // (from, to) -> midpoint
   for (int t = 0; t < wall.cols(); ++t)
     for (const auto& e : edge) directed[{wall(e[0], t), wall(e[1], t)}] = wall(e[2], t);
-  LidEdges next;
+  std::vector<LidEdge> lid;
   for (const auto& [e, mid] : directed)
-    if (!directed.count({e.second, e.first})) next[e.second] = {e.first, mid};
-  add_fan_lids(next, cavity, tris);
+    if (!directed.count({e.second, e.first})) lid.push_back({e.second, e.first, mid});
+  add_fan_lids(lid, cavity, tris);
   finish(cavity, tris);
   return cavity;
 }
@@ -92,9 +119,9 @@ CavitySurface close_cavity(const IndexMatrix& wall, int num_mesh_points,
   CavitySurface cavity = with_wall(wall, num_mesh_points, tris);
   for (const IndexMatrix& rim : rims) {
     if (rim.rows() != 3) throw Error("cavity: a lid rim must list (from, to, midpoint) edges");
-    LidEdges next;
-    for (Eigen::Index j = 0; j < rim.cols(); ++j) next[rim(1, j)] = {rim(0, j), rim(2, j)};
-    add_fan_lids(next, cavity, tris);
+    std::vector<LidEdge> lid;
+    for (Eigen::Index j = 0; j < rim.cols(); ++j) lid.push_back({rim(1, j), rim(0, j), rim(2, j)});
+    add_fan_lids(lid, cavity, tris);
   }
   finish(cavity, tris);
   return cavity;

@@ -29,7 +29,7 @@ ReloadCache::ReloadCache(const Config& cfg, const std::string& model_hash) {
                                       {"beat", "reload_cache"}})
     if (key_.contains(section)) key_[section].erase(name);
   key_["model_hash"] = model_hash;
-  key_["version"] = 2; // raised when the inflation's code changes what it gives
+  key_["version"] = 3; // raised when the inflation's code changes what it gives
   const std::filesystem::path dir =
       std::filesystem::path(cfg.get_string("ep.cache_dir")) / "reload";
   const std::string stem = "reload-" + std::to_string(std::hash<std::string>{}(key_.dump()));

@@ -7,7 +7,9 @@
 #include "test_helpers.hpp"
 
 #include <Eigen/Geometry>
+#include <array>
 #include <gtest/gtest.h>
+#include <map>
 #include <random>
 
 namespace beatfield {
@@ -319,6 +321,67 @@ TEST(CavityVolume, TruncatedEllipsoidAffineMapsAndDerivative) {
       (cavity_volume_mm3(p.cavity, Z + h * d) - cavity_volume_mm3(p.cavity, Z - h * d)) / (2 * h);
   EXPECT_NEAR(fd, dV.dot(Eigen::Map<const Eigen::VectorXd>(d.data(), d.size())),
               1e-6 * std::abs(fd));
+}
+
+// A cube [0, 2]^3 of flat P2 triangles (2 x 2 squares a face, pointing out) with two holes in
+// its top that touch at one vertex: their rim passes that vertex twice (the default preset's LA
+// has such a rim). Each hole is a triangle, so its flat fan lid closes it exactly.
+TEST(CavityVolume, OpeningsTouchingAtAVertexGetALidEach) {
+  std::map<std::array<int, 3>, int> index; // twice the coordinates -> point
+  std::vector<Eigen::Vector3d> points;
+  auto point = [&](const Eigen::Vector3d& x) {
+    const std::array<int, 3> key = {int(std::lround(2 * x[0])), int(std::lround(2 * x[1])),
+                                    int(std::lround(2 * x[2]))};
+    const auto [it, added] = index.emplace(key, static_cast<int>(points.size()));
+    if (added) points.push_back(x);
+    return it->second;
+  };
+  std::vector<Eigen::Matrix<int, 6, 1>> wall;
+  auto triangle = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                      const Eigen::Vector3d& c) {
+    Eigen::Matrix<int, 6, 1> t;
+    t << point(a), point(b), point(c), point((a + b) / 2), point((b + c) / 2), point((c + a) / 2);
+    wall.push_back(t);
+  };
+  using V = Eigen::Vector3d;
+  const V x(1, 0, 0), y(0, 1, 0), z(0, 0, 1), o(0, 0, 0);
+  const std::array<std::array<V, 3>, 6> faces = {{{o, y, x}, // origin, u, v with u x v outward
+                                                  {2 * z, x, y},
+                                                  {o, z, y},
+                                                  {2 * x, y, z},
+                                                  {o, x, z},
+                                                  {2 * y, z, x}}};
+  for (size_t f = 0; f < faces.size(); ++f)
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) {
+        const auto& [origin, u, v] = faces[f];
+        const V p00 = origin + i * u + j * v, p10 = p00 + u, p01 = p00 + v, p11 = p00 + u + v;
+        if (!(f == 1 && i == j)) triangle(p00, p10, p11); // the holes: top squares (0,0), (1,1)
+        triangle(p00, p11, p01);
+      }
+  IndexMatrix w(6, wall.size());
+  for (size_t t = 0; t < wall.size(); ++t) w.col(t) = wall[t];
+  Eigen::Matrix3Xd X(3, points.size());
+  for (size_t n = 0; n < points.size(); ++n) X.col(n) = points[n];
+  const int n = static_cast<int>(points.size());
+  // The lids from the wall's own boundary, and from the rim given as one list of its six edges
+  // (from, to, midpoint) in the wall's direction, as the model builder gives the openings.
+  const CavitySurface closed = close_cavity(w, n);
+  EXPECT_NEAR(cavity_volume_mm3(closed, X), 8.0, 1e-12);
+  EXPECT_EQ(closed.virtual_nodes.size(), 8u); // two centres, three spoke midpoints each
+  const V c(1, 1, 2);
+  const std::array<std::array<V, 2>, 6> rim_edges = {{{c - y, c - x - y},
+                                                      {c, c - y},
+                                                      {c - x - y, c},
+                                                      {c + x, c},
+                                                      {c + x + y, c + x},
+                                                      {c, c + x + y}}};
+  IndexMatrix rim(3, 6);
+  for (int e = 0; e < 6; ++e)
+    rim.col(e) << point(rim_edges[e][0]), point(rim_edges[e][1]),
+        point((rim_edges[e][0] + rim_edges[e][1]) / 2);
+  ASSERT_EQ(static_cast<int>(points.size()), n); // the rim's nodes are the wall's
+  EXPECT_NEAR(cavity_volume_mm3(close_cavity(w, n, {rim}), X), 8.0, 1e-12);
 }
 
 } // namespace
