@@ -13,7 +13,7 @@ using voigt::Vector6;
 class NeoHookean final : public HyperelasticLaw {
 public:
   explicit NeoHookean(double mu_kPa) : mu_(mu_kPa) {}
-  MaterialResponse evaluate(const Eigen::Matrix3d& C, const Eigen::Matrix3d&) const override {
+  MaterialResponse evaluate(const Eigen::Matrix3d& C, const Eigen::Matrix3d&, bool) const override {
     MaterialResponse r;
     r.energy_kPa = 0.5 * mu_ * (C.trace() - 3.0);
     r.S.head<3>().setConstant(mu_);
@@ -34,7 +34,8 @@ public:
       : c_(C_kPa) {
     b_ << bff, bss, bnn, bfs, bsn, bfn; // Voigt order ff, ss, nn, fs, sn, fn
   }
-  MaterialResponse evaluate(const Eigen::Matrix3d& C, const Eigen::Matrix3d& R) const override {
+  MaterialResponse evaluate(const Eigen::Matrix3d& C, const Eigen::Matrix3d& R,
+                            bool with_tangent) const override {
     const Eigen::Matrix3d E = 0.5 * (R.transpose() * C * R - Eigen::Matrix3d::Identity());
     const Vector6 e = voigt::from_tensor(E);
     // Shear components appear twice in the sum over IJ.
@@ -44,14 +45,15 @@ public:
     const double eQ = std::exp(Q);
     // dQ/dE_IJ (tensor component) = 2 b_IJ E_IJ, so S_IJ = C exp(Q) b_IJ E_IJ.
     const Vector6 s = c_ * eQ * b_.cwiseProduct(e);
-    // dS_IJ/dE_KL: C exp(Q) (b_IJ d_(IJ)(KL) + 2 b_IJ E_IJ b_KL E_KL); with engineering shears a
-    // unit dE_eng in a shear slot is a 1/2 change of the tensor component.
-    Matrix6 D = 2.0 * s * s.transpose() / (c_ * eQ);
-    for (int a = 0; a < 6; ++a) D(a, a) += c_ * eQ * b_[a] * (a < 3 ? 1.0 : 0.5);
     MaterialResponse r;
     r.energy_kPa = 0.5 * c_ * (eQ - 1.0);
     const Matrix6 T = voigt::rotation(R);
     r.S = T * s;
+    if (!with_tangent) return r;
+    // dS_IJ/dE_KL: C exp(Q) (b_IJ d_(IJ)(KL) + 2 b_IJ E_IJ b_KL E_KL); with engineering shears a
+    // unit dE_eng in a shear slot is a 1/2 change of the tensor component.
+    Matrix6 D = 2.0 * s * s.transpose() / (c_ * eQ);
+    for (int a = 0; a < 6; ++a) D(a, a) += c_ * eQ * b_[a] * (a < 3 ? 1.0 : 0.5);
     r.D = T * D * T.transpose();
     return r;
   }
@@ -68,14 +70,15 @@ public:
   HolzapfelOgden(double a, double b, double af, double bf, double as, double bs, double afs,
                  double bfs)
       : a_(a), b_(b), af_(af), bf_(bf), as_(as), bs_(bs), afs_(afs), bfs_(bfs) {}
-  MaterialResponse evaluate(const Eigen::Matrix3d& C, const Eigen::Matrix3d& R) const override {
+  MaterialResponse evaluate(const Eigen::Matrix3d& C, const Eigen::Matrix3d& R,
+                            bool with_tangent) const override {
     const Eigen::Vector3d f = R.col(0), s = R.col(1);
     MaterialResponse r;
     // Each term is psi(I) with dI/dC = G, adding S += 2 psi' G and D += 4 psi'' G G^T.
-    auto add = [&r](double psi, double dpsi, double d2psi, const Vector6& G) {
+    auto add = [&r, with_tangent](double psi, double dpsi, double d2psi, const Vector6& G) {
       r.energy_kPa += psi;
       r.S += 2.0 * dpsi * G;
-      r.D += 4.0 * d2psi * G * G.transpose();
+      if (with_tangent) r.D += 4.0 * d2psi * G * G.transpose();
     };
     const double I1 = C.trace();
     Vector6 G1 = Vector6::Zero();

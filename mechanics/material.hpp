@@ -10,7 +10,7 @@
 namespace beatfield {
 
 // Strain energy (kPa), second Piola-Kirchhoff stress S = 2 dW/dC (kPa, stress-like Voigt) and
-// material tangent D = 4 d2W/dC2 = dS/dE (kPa).
+// material tangent D = 4 d2W/dC2 = dS/dE (kPa; left zero when not asked for).
 struct MaterialResponse {
   double energy_kPa = 0;
   voigt::Vector6 S = voigt::Vector6::Zero();
@@ -21,15 +21,16 @@ struct MaterialResponse {
 class HyperelasticLaw {
 public:
   virtual ~HyperelasticLaw() = default;
-  virtual MaterialResponse evaluate(const Eigen::Matrix3d& C,
-                                    const Eigen::Matrix3d& frame) const = 0;
+  // Without the tangent a residual costs about half (D is most of the work).
+  virtual MaterialResponse evaluate(const Eigen::Matrix3d& C, const Eigen::Matrix3d& frame,
+                                    bool with_tangent) const = 0;
 };
 
 // The isochoric part W(J^(-2/3) C) of a law, with S and D from the projections of Holzapfel,
 // Nonlinear Solid Mechanics (2000), eqs. 6.89 and 6.168. The volumetric part is the solver's
 // (a pressure field, see solid_solver.hpp).
 MaterialResponse isochoric_response(const HyperelasticLaw& law, const Eigen::Matrix3d& C,
-                                    const Eigen::Matrix3d& frame);
+                                    const Eigen::Matrix3d& frame, bool with_tangent = true);
 
 // A law by name with its parameters (unknown names or parameters are errors naming `where`):
 //   neo-hookean: mu_kPa

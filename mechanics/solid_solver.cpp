@@ -295,7 +295,8 @@ bool SolidSolver::evaluate(const Eigen::VectorXd& state, bool with_matrix, Evalu
             ok = false;
             break;
           }
-          MaterialResponse m = isochoric_response(*mat.law, F.transpose() * F, frame_[g]);
+          MaterialResponse m =
+              isochoric_response(*mat.law, F.transpose() * F, frame_[g], with_matrix);
           const double k_lambda = active_stiffness_.size() ? active_stiffness_[g] : 0.0;
           if (active_tension_[g] != 0 || k_lambda != 0) {
             const Eigen::Matrix3d& R = frame_[g];

@@ -180,18 +180,19 @@ TEST(HeartMechanics, TissuesTakeTheChosenPassiveLawsAndModuli) {
     const HeartSolid h = heart_solid(test::coarse_model(), tissue);
     for (int label :
          {data::kLvMyocardium, data::kRvMyocardium, data::kLaMyocardium, data::kRaMyocardium})
-      EXPECT_NEAR(h.problem.materials.at(label).law->evaluate(C, R).energy_kPa, expected, 1e-12)
+      EXPECT_NEAR(h.problem.materials.at(label).law->evaluate(C, R, true).energy_kPa, expected,
+                  1e-12)
           << law << ", label " << label;
     // The passive tissue keeps its neo-Hookean law: W = mu/2 (tr C - 3) = 50/2 * 0.21.
-    EXPECT_NEAR(h.problem.materials.at(data::kValvePlane).law->evaluate(C, R).energy_kPa,
+    EXPECT_NEAR(h.problem.materials.at(data::kValvePlane).law->evaluate(C, R, true).energy_kPa,
                 50.0 / 2 * 0.21, 1e-9);
     // The stiffness scale multiplies the energy (every term carries C) and leaves the valves.
     tissue.myocardium_stiffness_scale = 0.3;
     const HeartSolid soft = heart_solid(test::coarse_model(), tissue);
-    EXPECT_NEAR(soft.problem.materials.at(data::kLvMyocardium).law->evaluate(C, R).energy_kPa,
+    EXPECT_NEAR(soft.problem.materials.at(data::kLvMyocardium).law->evaluate(C, R, true).energy_kPa,
                 0.3 * expected, 1e-12)
         << law;
-    EXPECT_NEAR(soft.problem.materials.at(data::kValvePlane).law->evaluate(C, R).energy_kPa,
+    EXPECT_NEAR(soft.problem.materials.at(data::kValvePlane).law->evaluate(C, R, true).energy_kPa,
                 50.0 / 2 * 0.21, 1e-9);
   }
   // The fat's shear and bulk moduli as set; the tissues keep their 1000 kPa.
@@ -199,7 +200,7 @@ TEST(HeartMechanics, TissuesTakeTheChosenPassiveLawsAndModuli) {
   tissue.fat_mu_kPa = 4, tissue.fat_bulk_kPa = 20;
   const HeartSolid h = heart_solid(test::coarse_model(), tissue);
   const RegionMaterial& fat = h.problem.materials.at(data::kEpicardialFat);
-  EXPECT_NEAR(fat.law->evaluate(C, R).energy_kPa, 4.0 / 2 * 0.21, 1e-9);
+  EXPECT_NEAR(fat.law->evaluate(C, R, true).energy_kPa, 4.0 / 2 * 0.21, 1e-9);
   EXPECT_EQ(fat.bulk_modulus_kPa, 20);
   EXPECT_EQ(h.problem.materials.at(data::kLvMyocardium).bulk_modulus_kPa, 1000);
 }

@@ -54,6 +54,10 @@ TEST_P(LawDerivatives, StressAndTangentMatchFiniteDifferences) {
     }
     // The tangent is symmetric (hyperelastic, major symmetry).
     EXPECT_LT((r.D - r.D.transpose()).norm(), 1e-9 * r.D.norm()) << GetParam();
+    // The residual's evaluation without the tangent gives the same energy and stress.
+    const MaterialResponse s = isochoric_response(*law, C, R, false);
+    EXPECT_NEAR(s.energy_kPa, r.energy_kPa, 1e-14 * (1 + std::abs(r.energy_kPa))) << GetParam();
+    EXPECT_LT((s.S - r.S).norm(), 1e-14 * (1 + r.S.norm())) << GetParam();
   }
 }
 
@@ -100,7 +104,7 @@ TEST(Material, GuccioneFibreStressClosedForm) {
   const double lambda = 1.1, E = 0.5 * (lambda * lambda - 1);
   Eigen::Matrix3d C = Eigen::Matrix3d::Identity();
   C(0, 0) = lambda * lambda;
-  const MaterialResponse r = law->evaluate(C, Eigen::Matrix3d::Identity());
+  const MaterialResponse r = law->evaluate(C, Eigen::Matrix3d::Identity(), true);
   EXPECT_NEAR(r.S[0], 2 * 8 * E * std::exp(8 * E * E), 1e-12);
   EXPECT_NEAR(r.energy_kPa, 0.5 * 2 * (std::exp(8 * E * E) - 1), 1e-12);
 }
