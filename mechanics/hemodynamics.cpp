@@ -108,6 +108,16 @@ BeatChange beat_change(const BeatMetrics& a, const BeatMetrics& b) {
   return c;
 }
 
+int first_periodic_beat(const std::vector<BeatMetrics>& beats, double volume_mL,
+                        double pressure_mmHg) {
+  for (size_t k = 1; k < beats.size(); ++k) {
+    const BeatChange c = beat_change(beats[k - 1], beats[k]);
+    if (c.volume_mL <= volume_mL && c.pressure_mmHg <= pressure_mmHg)
+      return static_cast<int>(k + 1);
+  }
+  return 0;
+}
+
 namespace {
 // The 0D loop with every chamber on its elastance, from state y0 at t = 0.
 StiffOde elastance_ode(const ClosedLoopCirculation& loop, const std::vector<double>& y0) {

@@ -57,6 +57,10 @@ struct BeatChange {
   double volume_mL = 0, pressure_mmHg = 0;
 };
 BeatChange beat_change(const BeatMetrics& before, const BeatMetrics& after);
+// The first beat (1-based) whose beat_change from the one before is within both bounds: where the
+// rhythm became periodic by that criterion; 0 when no beat is.
+int first_periodic_beat(const std::vector<BeatMetrics>& beats, double volume_mL,
+                        double pressure_mmHg);
 
 // The stand-alone 0D loop with time-varying-elastance chambers, integrated with CVODE and
 // sampled every sample_ms, until the volumes and pressures at the start of a beat change by

@@ -572,6 +572,8 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
                 "pericardial cavity wall intersects it: is mech.pericardium none?)");
   }
   const double duration = cfg.get_double("beat.duration_ms"), period = loop.params().period_ms;
+  const PeriodicCriterion periodic{cfg.get_double("beat.periodic_volume_ml"),
+                                   cfg.get_double("beat.periodic_pressure_mmhg")};
   const double heart_every = cfg.get_double("mech.output_every_ms"),
                vm_every = cfg.get_double("beat.vm_every_ms");
   const int steps =
@@ -618,7 +620,7 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
     auto due = [&](double every) { return on_grid(t, every) || k + 1 == steps; };
     write_frames(t, x, due(heart_every), due(vm_every));
     // The traces, figures and metrics so far, so that an interrupted beat keeps them.
-    if (due(heart_every)) report_beats(run, samples, period);
+    if (due(heart_every)) report_beats(run, samples, period, periodic);
     if (checkpoint_every > 0 && due(checkpoint_every)) write_checkpoint();
     if (on_grid(t, ecg_every)) {
       // The time the beat waits for the torso (with overlap_torso, for the frame before).
@@ -661,7 +663,7 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   cost.factorization_s = solid.factorization_seconds() - factorization_s_before;
   cost.assembly_s = solid.assembly_seconds() - assembly_s_before;
   cost.solve_s = solid.linear_solve_seconds() - linear_s_before - cost.factorization_s;
-  report_beats(run, samples, period);
+  report_beats(run, samples, period, periodic);
   if (torso) {
     const auto frame_start = std::chrono::steady_clock::now();
     try {

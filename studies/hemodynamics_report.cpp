@@ -98,7 +98,8 @@ void report_hemodynamics(RunFolder& run, const std::vector<HemodynamicSample>& a
                                                 {}}});
 }
 
-void report_beats(RunFolder& run, const std::vector<HemodynamicSample>& all, double cycle_ms) {
+void report_beats(RunFolder& run, const std::vector<HemodynamicSample>& all, double cycle_ms,
+                  const PeriodicCriterion& periodic) {
   const auto beats = mechanics::split_into_beats(all, cycle_ms);
   const size_t complete =
       all.empty() ? 0
@@ -106,21 +107,32 @@ void report_beats(RunFolder& run, const std::vector<HemodynamicSample>& all, dou
   std::vector<mechanics::BeatMetrics> metrics;
   std::ofstream csv(run.file("beats.csv"));
   csv << "beat,lv_edv_ml,lv_esv_ml,lv_ef,rv_edv_ml,rv_esv_ml,rv_ef,aortic_sys_mmhg,"
-         "aortic_dia_mmhg,pa_sys_mmhg,pa_dia_mmhg,lv_peak_mmhg,rv_peak_mmhg\n";
+         "aortic_dia_mmhg,pa_sys_mmhg,pa_dia_mmhg,lv_peak_mmhg,rv_peak_mmhg,change_volume_ml,"
+         "change_pressure_mmhg\n";
   for (size_t k = 0; k < complete; ++k) {
     if (beats[k].empty()) continue;
     const mechanics::BeatMetrics& m = metrics.emplace_back(mechanics::beat_metrics(beats[k]));
     csv << k + 1 << ',' << m.lv_edv_ml << ',' << m.lv_esv_ml << ',' << m.lv_ef << ',' << m.rv_edv_ml
         << ',' << m.rv_esv_ml << ',' << m.rv_ef << ',' << m.aortic_sys_mmhg << ','
         << m.aortic_dia_mmhg << ',' << m.pa_sys_mmhg << ',' << m.pa_dia_mmhg << ','
-        << m.lv_peak_mmhg << ',' << m.rv_peak_mmhg << '\n';
+        << m.lv_peak_mmhg << ',' << m.rv_peak_mmhg << ',';
+    if (metrics.size() >= 2) {
+      const mechanics::BeatChange c = mechanics::beat_change(metrics[metrics.size() - 2], m);
+      csv << c.volume_mL << ',' << c.pressure_mmHg;
+    } else {
+      csv << ',';
+    }
+    csv << '\n';
   }
   run.set_metric("beats_complete", static_cast<double>(complete));
   if (metrics.size() >= 2) {
     const mechanics::BeatChange c =
         mechanics::beat_change(metrics[metrics.size() - 2], metrics.back());
     run.set_metrics(
-        {{"beat_change_volume_ml", c.volume_mL}, {"beat_change_pressure_mmhg", c.pressure_mmHg}});
+        {{"beat_change_volume_ml", c.volume_mL},
+         {"beat_change_pressure_mmhg", c.pressure_mmHg},
+         {"periodic_from_beat", static_cast<double>(mechanics::first_periodic_beat(
+                                    metrics, periodic.volume_mL, periodic.pressure_mmHg))}});
   }
   const auto last =
       complete > 0 && !beats[complete - 1].empty() ? beats[complete - 1] : beats.back();

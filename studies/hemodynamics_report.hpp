@@ -14,12 +14,19 @@ namespace beatfield {
 void report_hemodynamics(RunFolder& run, const std::vector<mechanics::HemodynamicSample>& all,
                          const std::vector<mechanics::HemodynamicSample>& last_beat);
 
+// When a beat counts as periodic: its largest change from the beat before (mechanics::beat_change)
+// within these.
+struct PeriodicCriterion {
+  double volume_mL = 1, pressure_mmHg = 1;
+};
+
 // A run of one or more beats of cycle_ms: report_hemodynamics with its last complete beat (the
-// last, partial, one when none is complete), beats.csv with each complete beat's metrics, the
-// metric beats_complete and, from two complete beats on, beat_change_volume_ml and
-// beat_change_pressure_mmhg from the last but one to the last (mechanics::beat_change: how far
-// the rhythm is from periodic).
+// last, partial, one when none is complete), beats.csv with each complete beat's metrics and its
+// change from the beat before, the metric beats_complete and, from two complete beats on,
+// beat_change_volume_ml and beat_change_pressure_mmhg from the last but one to the last (how far
+// the rhythm is from periodic) and periodic_from_beat (mechanics::first_periodic_beat by
+// `periodic`; 0 while no beat is).
 void report_beats(RunFolder& run, const std::vector<mechanics::HemodynamicSample>& all,
-                  double cycle_ms);
+                  double cycle_ms, const PeriodicCriterion& periodic = {});
 
 } // namespace beatfield

@@ -26,6 +26,8 @@ ReloadCache::ReloadCache(const Config& cfg, const std::string& model_hash) {
                                       {"beat", "vm_every_ms"},
                                       {"beat", "movie_every_ms"},
                                       {"beat", "bspm_map_times_ms"},
+                                      {"beat", "periodic_volume_ml"}, // reporting only
+                                      {"beat", "periodic_pressure_mmhg"},
                                       {"beat", "restart_from"},
                                       {"beat", "overlap_torso"},
                                       {"beat", "reload_cache"}})

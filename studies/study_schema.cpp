@@ -115,6 +115,13 @@ const Schema& study_schema() {
                          "cycle length of the sinus rhythm"));
     s.add(integer_setting("beat.beats", 1, 1, 1000,
                           "number of sinus beats (stimuli repeat every cycle)"));
+    s.add(number_setting("beat.periodic_volume_ml", 1.0, "mL", 0, 1e3,
+                         "a beat counts as periodic when no ventricular EDV or ESV changed by "
+                         "more than this from the beat before (metric periodic_from_beat)"));
+    s.add(number_setting("beat.periodic_pressure_mmhg", 1.0, "mmHg", 0, 1e3,
+                         "a beat counts as periodic when, besides its volumes "
+                         "(beat.periodic_volume_ml), no arterial systolic or diastolic or "
+                         "ventricular peak pressure changed by more than this"));
     s.add(number_setting("beat.av_delay_ms", 120.0, "ms", 0, 1000,
                          "sinus-node stimulus to the first ventricular root site"));
     s.add(number_setting("beat.stimulus_uA_per_cm3", 100000.0, "uA/cm^3", 0, 1e8,

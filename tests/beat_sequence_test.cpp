@@ -57,10 +57,30 @@ TEST(BeatSequence, ReportsTheLastCompleteBeatAndTheChangeFromTheOneBefore) {
   // From beat 1 to beat 2 every LV volume rises by 0.5 mL; the pressures repeat.
   EXPECT_NEAR(m["beat_change_volume_ml"].get<double>(), 0.5, 1e-9);
   EXPECT_NEAR(m["beat_change_pressure_mmhg"].get<double>(), 0, 1e-9);
+  EXPECT_EQ(m["periodic_from_beat"].get<double>(), 2); // 0.5 mL within the default 1 mL
   std::ifstream csv(dir / "run" / "beats.csv");
-  int lines = 0;
-  for (std::string line; std::getline(csv, line);) ++lines;
-  EXPECT_EQ(lines, 3); // header and the two complete beats
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(csv, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 3u); // header and the two complete beats
+  EXPECT_EQ(lines[0].substr(lines[0].rfind(',', lines[0].rfind(',') - 1) + 1),
+            "change_volume_ml,change_pressure_mmhg");
+  EXPECT_EQ(lines[1].substr(lines[1].size() - 2), ",,"); // beat 1 has no beat before
+  EXPECT_EQ(lines[2].substr(lines[2].rfind(',', lines[2].rfind(',') - 1) + 1), "0.5,0");
+}
+
+// The first beat within the criterion: beats whose volumes settle by halving changes.
+TEST(BeatSequence, FirstPeriodicBeatIsTheFirstWithinBothBounds) {
+  std::vector<mechanics::BeatMetrics> beats(5);
+  const double volume_change[] = {0, 4, 2, 1, 0.5}, pressure_change[] = {0, 3, 0.5, 0.5, 0.2};
+  for (size_t k = 1; k < beats.size(); ++k) {
+    beats[k] = beats[k - 1];
+    beats[k].lv_edv_ml += volume_change[k];
+    beats[k].aortic_dia_mmhg -= pressure_change[k];
+  }
+  EXPECT_EQ(mechanics::first_periodic_beat(beats, 1.0, 1.0), 4);  // 1 mL from beat 3 to 4
+  EXPECT_EQ(mechanics::first_periodic_beat(beats, 2.0, 0.4), 5);  // the pressure holds it
+  EXPECT_EQ(mechanics::first_periodic_beat(beats, 0.25, 1.0), 0); // never
+  EXPECT_EQ(mechanics::first_periodic_beat({beats[0]}, 1.0, 1.0), 0);
 }
 
 } // namespace

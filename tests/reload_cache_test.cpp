@@ -22,7 +22,8 @@ TEST(ReloadCache, OutputSettingsShareAnEntryAndPhysicalOnesDoNot) {
                                        "beat.checkpoint_every_ms=20", "forward.layer_update=remesh",
                                        "mech.tether_beat_scale=0.5", "mech.robin_beat_scale=0.5",
                                        "mech.robin_beat_profile=uniform",
-                                       "mech.tension_reference_stretch=1.1"}),
+                                       "mech.tension_reference_stretch=1.1",
+                                       "beat.periodic_volume_ml=0.5"}),
                         "m")
                 .file());
   // Another model (the same settings, meshed by other code) has its own entry.
