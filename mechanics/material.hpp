@@ -21,7 +21,7 @@ struct MaterialResponse {
 class HyperelasticLaw {
 public:
   virtual ~HyperelasticLaw() = default;
-  // Without the tangent a residual costs about half (D is most of the work).
+  // Without the tangent (a residual only) D is skipped, most of the law's arithmetic.
   virtual MaterialResponse evaluate(const Eigen::Matrix3d& C, const Eigen::Matrix3d& frame,
                                     bool with_tangent) const = 0;
 };
