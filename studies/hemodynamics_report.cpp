@@ -105,6 +105,7 @@ void report_beats(RunFolder& run, const std::vector<HemodynamicSample>& all, dou
       all.empty() ? 0
                   : std::min(beats.size(), static_cast<size_t>(all.back().t_ms / cycle_ms + 1e-9));
   std::vector<mechanics::BeatMetrics> metrics;
+  mechanics::BeatChange change; // of the last complete beat from the one before
   std::ofstream csv(run.file("beats.csv"));
   csv << "beat,lv_edv_ml,lv_esv_ml,lv_ef,rv_edv_ml,rv_esv_ml,rv_ef,aortic_sys_mmhg,"
          "aortic_dia_mmhg,pa_sys_mmhg,pa_dia_mmhg,lv_peak_mmhg,rv_peak_mmhg,change_volume_ml,"
@@ -117,23 +118,20 @@ void report_beats(RunFolder& run, const std::vector<HemodynamicSample>& all, dou
         << m.aortic_dia_mmhg << ',' << m.pa_sys_mmhg << ',' << m.pa_dia_mmhg << ','
         << m.lv_peak_mmhg << ',' << m.rv_peak_mmhg << ',';
     if (metrics.size() >= 2) {
-      const mechanics::BeatChange c = mechanics::beat_change(metrics[metrics.size() - 2], m);
-      csv << c.volume_mL << ',' << c.pressure_mmHg;
+      change = mechanics::beat_change(metrics[metrics.size() - 2], m);
+      csv << change.volume_mL << ',' << change.pressure_mmHg;
     } else {
       csv << ',';
     }
     csv << '\n';
   }
   run.set_metric("beats_complete", static_cast<double>(complete));
-  if (metrics.size() >= 2) {
-    const mechanics::BeatChange c =
-        mechanics::beat_change(metrics[metrics.size() - 2], metrics.back());
+  if (metrics.size() >= 2)
     run.set_metrics(
-        {{"beat_change_volume_ml", c.volume_mL},
-         {"beat_change_pressure_mmhg", c.pressure_mmHg},
+        {{"beat_change_volume_ml", change.volume_mL},
+         {"beat_change_pressure_mmhg", change.pressure_mmHg},
          {"periodic_from_beat", static_cast<double>(mechanics::first_periodic_beat(
                                     metrics, periodic.volume_mL, periodic.pressure_mmHg))}});
-  }
   const auto last =
       complete > 0 && !beats[complete - 1].empty() ? beats[complete - 1] : beats.back();
   report_hemodynamics(run, all, last);
