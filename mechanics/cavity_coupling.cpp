@@ -16,17 +16,19 @@ CavityCirculationCoupling::CavityCirculationCoupling(SolidSolver& solid,
                                                      std::vector<double> initial_state)
     : solid_(solid), chambers_(std::move(chambers)), loop_(std::move(loop)), t_(t0) {
   if (chambers_.empty()) throw Error("cavity coupling: no finite-element chamber");
-  y_ = initial_state.empty() ? loop_.initial_state() : std::move(initial_state);
-  if (y_.size() != ClosedLoopCirculation::kNumStates)
-    throw Error("cavity coupling: the circulation's initial state has " +
-                std::to_string(y_.size()) + " values, not " +
-                std::to_string(ClosedLoopCirculation::kNumStates));
-  const std::vector<double> v = fe_volumes();
+  set_circulation_state(initial_state.empty() ? loop_.initial_state() : std::move(initial_state));
   p_.resize(chambers_.size());
-  for (size_t k = 0; k < chambers_.size(); ++k) {
-    y_[chambers_[k].chamber] = v[k];
+  for (size_t k = 0; k < chambers_.size(); ++k)
     p_[k] = solid_.pressure(chambers_[k].pressure_surface) / kKpaPerMmHg;
-  }
+}
+
+void CavityCirculationCoupling::set_circulation_state(std::vector<double> y) {
+  if (y.size() != ClosedLoopCirculation::kNumStates)
+    throw Error("cavity coupling: the circulation's state has " + std::to_string(y.size()) +
+                " values, not " + std::to_string(ClosedLoopCirculation::kNumStates));
+  const std::vector<double> v = fe_volumes();
+  for (size_t k = 0; k < chambers_.size(); ++k) y[chambers_[k].chamber] = v[k];
+  y_ = std::move(y);
 }
 
 std::vector<double> CavityCirculationCoupling::fe_volumes() const {

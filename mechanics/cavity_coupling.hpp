@@ -53,6 +53,8 @@ public:
 
   double time_ms() const { return t_; }
   const std::vector<double>& circulation_state() const { return y_; }
+  // A new 0D state (compartments and elastance chambers); the FE chambers keep their volumes.
+  void set_circulation_state(std::vector<double> y);
   ClosedLoopCirculation::Pressures chamber_pressures() const; // mmHg, FE and elastance chambers
   double fe_volume_mL(int k) const;                           // k-th FE chamber
   HemodynamicSample sample() const;

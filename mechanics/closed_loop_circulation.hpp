@@ -28,17 +28,20 @@ struct Compartment {
 // arteries' 0.9 -> 1.05 keeping the total) so that the veins sit a few mmHg above the atria,
 // as central veins do, instead of 20 mmHg: the finite-element atria are far stiffer than the 0D
 // ones and cannot take the 0D venous return, and from veins at the atrial pressure the 0.26 mmHg
-// s/mL starved the coupled beat's right heart.
+// s/mL starved the coupled beat's right heart. The systemic arteries (R 1.25, C 1.4) hold the
+// coupled heart's 62-70 mL stroke volume at healthy pressures, and the 0D LV (active 2.2,
+// passive 0.115 mmHg/mL; theirs 2.75, 0.08) ejects about as much into them, so that the coupled
+// beat's arteries start near its own periodic state.
 struct CirculationParams {
   double period_ms = 850;
-  ElastanceChamber la{0.07, 0.09, 4, 0.80, 0.17, 0.17}, lv{2.75, 0.08, 5, 0.0, 0.34, 0.17},
+  ElastanceChamber la{0.07, 0.09, 4, 0.80, 0.17, 0.17}, lv{2.2, 0.115, 5, 0.0, 0.34, 0.17},
       ra{0.06, 0.07, 4, 0.80, 0.17, 0.17}, rv{0.45, 0.05, 10, 0.0, 0.34, 0.17};
   double valve_open = 0.0075, valve_closed = 75006.2; // mmHg s/mL
   // Pressure difference over which log10 R moves 82% of the way (arctan Heaviside). Ours: 20 times
   // Regazzoni et al.'s 0.005 mmHg, which switches an AV valve within the 1e-4 mmHg that a coupled
   // FE step resolves and makes its Newton chatter at diastasis (pressures equal across the valve).
   double valve_transition_mmHg = 0.1;
-  Compartment sys_ar{1.05, 1.2, 5e-3}, sys_ven{0.03, 60, 5e-4}, pul_ar{0.05, 4, 5e-4},
+  Compartment sys_ar{1.25, 1.4, 5e-3}, sys_ven{0.03, 60, 5e-4}, pul_ar{0.05, 4, 5e-4},
       pul_ven{0.03, 16, 5e-4};
   // Systemic venous pressure of the initial state (theirs 30): with the rest of that state it
   // sets the total blood volume (1,255 mL at 4 mmHg).

@@ -436,8 +436,8 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   if (pericardium == "robin-contact") solid.add_contact(sac, x_start);
 
   const mechanics::ClosedLoopCirculation loop(circulation_params(cfg));
-  mechanics::CavityCirculationCoupling coupling(solid, h.chambers, loop, 0,
-                                                beat_start_circulation(loop));
+  const std::vector<double> circulation_start = beat_start_circulation(loop);
+  mechanics::CavityCirculationCoupling coupling(solid, h.chambers, loop, 0, circulation_start);
   // Located in the imaged geometry, where the EP mesh lies; the tension's fibre stretch from the
   // solid's reference.
   const ElectromechanicalMapping located(
@@ -494,6 +494,10 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
   if (saved) {
     beat.load_state(*saved);
     record.load(*saved);
+    if (reloaded_from_cache) { // the inflation is cached, the circulation's start is not
+      coupling.set_circulation_state(circulation_start);
+      record.samples = {sample()};
+    }
     if (saved->contains("beat.cycle_start_points_mm")) // not in checkpoints of before
       cycle_start = saved->vector("beat.cycle_start_points_mm", 3 * n_solid).reshaped(3, n_solid);
     say(reloaded_from_cache

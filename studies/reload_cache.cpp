@@ -8,7 +8,8 @@ namespace beatfield {
 
 ReloadCache::ReloadCache(const Config& cfg, const std::string& model_hash) {
   const nlohmann::json all = cfg.to_json();
-  for (const char* section : {"model", "ep", "mech", "beat", "circulation"})
+  // Not [circulation]: the inflation does not see it, and the beat's 0D start is derived anew.
+  for (const char* section : {"model", "ep", "mech", "beat"})
     if (all.contains(section)) key_[section] = all.at(section);
   for (const auto& [section, name] : {std::pair{"model", "cache_dir"},
                                       {"ep", "cache_dir"},

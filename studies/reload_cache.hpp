@@ -11,8 +11,8 @@ namespace beatfield {
 // The coupled beat's state at t = 0, after the passive inflation to the diastatic pressures
 // (minutes on the coarse preset), cached in ep.cache_dir/reload under a hash of every setting that
 // can change it: the model's own hash (which changes with the meshing code as well), the model,
-// EP, mechanics, beat and circulation sections (the state holds the circulation's start), less
-// the beat's length, output intervals and cache folders.
+// EP, mechanics and beat sections, less the beat's length, output intervals and cache folders.
+// Not the circulation: the beat replaces the cached 0D start with its own settings' one.
 class ReloadCache {
 public:
   ReloadCache(const Config& cfg, const std::string& model_hash);

@@ -2,6 +2,7 @@
 // to the closed-loop circulation: each step's pressure makes the FE cavity volume equal the 0D
 // volume, so blood is conserved across the coupling, and passive filling raises volume and
 // pressure together.
+#include "core/error.hpp"
 #include "mechanics/cavity_coupling.hpp"
 #include "mechanics/land_benchmark.hpp"
 
@@ -44,6 +45,17 @@ TEST(CavityCoupling, FeVolumeFollowsTheCirculationAndConservesBlood) {
   EXPECT_GT(s.volume_mL[1], v0 + 1);
   EXPECT_GT(s.pressure_mmHg[1], 0.1);
   EXPECT_LT(s.pressure_mmHg[1], s.pressure_mmHg[0] + 1); // still filling: LV below LA
+
+  // A new 0D state (the coupled beat's start replacing a cached one) takes the compartments
+  // and the elastance chambers as given, and the FE chamber keeps the FE cavity's volume.
+  std::vector<double> y = loop.initial_state();
+  y[ClosedLoopCirculation::PSysAr] = 95;
+  coupled.set_circulation_state(y);
+  EXPECT_EQ(coupled.circulation_state()[ClosedLoopCirculation::PSysAr], 95);
+  EXPECT_EQ(coupled.circulation_state()[ClosedLoopCirculation::LA], y[ClosedLoopCirculation::LA]);
+  EXPECT_EQ(coupled.circulation_state()[ClosedLoopCirculation::LV], coupled.fe_volume_mL(0));
+  EXPECT_NE(y[ClosedLoopCirculation::LV], coupled.fe_volume_mL(0));
+  EXPECT_THROW(coupled.set_circulation_state({1, 2}), Error);
 }
 
 // The volume-coupled Newmark step (displacement and cavity pressure in one Newton): asked for a

@@ -607,4 +607,29 @@ TEST(Cli, DynamicBeatOnTheCoarseModelMovesTheConductorEveryFrame) {
   const Eigen::MatrixXd phi = bspm_again.field(7, "phi_mV");
   EXPECT_LE((bspm_in_turn.field(7, "phi_mV") - phi).cwiseAbs().maxCoeff(),
             1e-9 * phi.cwiseAbs().maxCoeff());
+
+  // The inflation's cache holds no circulation: stiffer arteries start from the same inflated
+  // heart (the cache taken, the same LV volume) and from their own 0D start, a higher systemic
+  // resistance holding the aorta higher (the cached 0D state carried over gave the same start).
+  const auto resistive = dir / "resistive";
+  ASSERT_EQ(coarse_beat("--no-torso --set beat.duration_ms=2 "
+                        "--set circulation.sys_ar_resistance_mmHg_s_per_mL=1.5",
+                        resistive, dir / "log_resistive.txt"),
+            0)
+      << beatfield::test::read_text(dir / "log_resistive.txt");
+  EXPECT_EQ(json_of(resistive / "metrics.json")["reload_from_cache"].get<double>(), 1.0);
+  auto first_row = [](const std::filesystem::path& csv, const std::string& column) {
+    std::istringstream in(beatfield::test::read_text(csv));
+    std::string header, row, name, cell;
+    std::getline(in, header), std::getline(in, row);
+    std::istringstream h(header), r(row);
+    while (std::getline(h, name, ',') && std::getline(r, cell, ','))
+      if (name == column) return std::stod(cell);
+    ADD_FAILURE() << csv << " has no column " << column;
+    return 0.0;
+  };
+  EXPECT_EQ(first_row(resistive / "circulation.csv", "v_lv_ml"),
+            first_row(out / "circulation.csv", "v_lv_ml"));
+  EXPECT_GT(first_row(resistive / "circulation.csv", "p_aorta_mmhg"),
+            first_row(out / "circulation.csv", "p_aorta_mmhg") + 5);
 }

@@ -18,20 +18,22 @@ TEST(ReloadCache, OutputSettingsShareAnEntryAndPhysicalOnesDoNot) {
   std::filesystem::remove_all(dir);
   const ReloadCache base(settings(dir, {}), "m");
   EXPECT_EQ(base.file(),
-            ReloadCache(settings(dir, {"beat.duration_ms=50", "beat.output_every_ms=4",
-                                       "beat.checkpoint_every_ms=20", "forward.layer_update=remesh",
-                                       "mech.tether_beat_scale=0.5", "mech.robin_beat_scale=0.5",
-                                       "mech.robin_beat_profile=uniform",
-                                       "mech.tension_reference_stretch=1.1",
-                                       "beat.periodic_volume_ml=0.5"}),
-                        "m")
+            ReloadCache(
+                settings(dir, {"beat.duration_ms=50", "beat.output_every_ms=4",
+                               "beat.checkpoint_every_ms=20", "forward.layer_update=remesh",
+                               "mech.tether_beat_scale=0.5", "mech.robin_beat_scale=0.5",
+                               "mech.robin_beat_profile=uniform",
+                               "mech.tension_reference_stretch=1.1", "beat.periodic_volume_ml=0.5",
+                               // the beat derives the circulation's start anew
+                               "circulation.sys_ar_resistance_mmHg_s_per_mL=1.5",
+                               "circulation.sys_ven_initial_mmHg=6"}),
+                "m")
                 .file());
   // Another model (the same settings, meshed by other code) has its own entry.
   EXPECT_NE(base.file(), ReloadCache(settings(dir, {}), "n").file());
   for (const char* physical :
        {"mech.ventricular_t_ref_kPa=300", "mech.pericardium=contact", "model.preset=coarse",
-        "ep.model=tt2006-epi", "mech.dt_ms=1", "beat.cycle_length_ms=800",
-        "circulation.sys_ven_initial_mmHg=6"}) // the saved state holds the circulation's start
+        "ep.model=tt2006-epi", "mech.dt_ms=1", "beat.cycle_length_ms=800"})
     EXPECT_NE(base.file(), ReloadCache(settings(dir, {physical}), "m").file()) << physical;
 
   EXPECT_EQ(base.load(), nullptr); // nothing stored yet
