@@ -10,6 +10,10 @@
 namespace beatfield {
 
 namespace {
+// EP and mechanics clocks agree to this: they sum different steps (0.05 and 2 ms), whose rounding
+// parts them by more than 1e-9 ms within four beats, far below an EP step.
+constexpr double kClockTolerance_ms = 1e-6;
+
 std::vector<int> all_nodes(int n) {
   std::vector<int> v(n);
   for (int i = 0; i < n; ++i) v[i] = i;
@@ -33,7 +37,7 @@ ElectromechanicalBeat::ElectromechanicalBeat(ep::MonodomainSolver& ep,
                                              mechanics::CavityCirculationCoupling& coupling,
                                              ElectromechanicsSettings settings)
     : ep_(ep), mapping_(mapping), solid_(solid), coupling_(coupling), settings_(settings) {
-  if (std::abs(ep.time_ms() - coupling.time_ms()) > 1e-9)
+  if (std::abs(ep.time_ms() - coupling.time_ms()) > kClockTolerance_ms)
     throw Error("electromechanics: EP at " + std::to_string(ep.time_ms()) +
                 " ms and mechanics at " + std::to_string(coupling.time_ms()) + " ms");
   const int n = ep.num_nodes();
@@ -106,7 +110,7 @@ void ElectromechanicalBeat::load_state(const io::StateArrays& in) {
   tension_ = in.vector("tension.kPa", tension_.size());
   first_cut_ = static_cast<int>(in.scalar("steps.first_cut"));
   steps_at_first_cut_ = static_cast<int>(in.scalar("steps.at_first_cut"));
-  if (std::abs(ep_.time_ms() - coupling_.time_ms()) > 1e-9)
+  if (std::abs(ep_.time_ms() - coupling_.time_ms()) > kClockTolerance_ms)
     throw Error("electromechanics: the saved EP (" + std::to_string(ep_.time_ms()) +
                 " ms) and mechanics (" + std::to_string(coupling_.time_ms()) +
                 " ms) are at different times");
@@ -128,7 +132,7 @@ ElectromechanicalStep ElectromechanicalBeat::step() {
     update_fibre_kinematics();
     rep.tension_s += seconds_since(start);
   }
-  while (ep_.time_ms() < t1 - 1e-9) {
+  while (ep_.time_ms() < t1 - kClockTolerance_ms) {
     const double before = ep_.time_ms();
     auto start = std::chrono::steady_clock::now();
     ep_.step();

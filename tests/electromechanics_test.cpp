@@ -335,6 +335,14 @@ TEST(Electromechanics, ARestartFromTheSavedStateRepeatsTheUninterruptedBeat) {
   EXPECT_LT((one.solid->displacement() - two.solid->displacement()).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_NEAR(a.sample().volume_mL[1], b.sample().volume_mL[1], 1e-6);
   EXPECT_NEAR(a.sample().aortic_mmHg, b.sample().aortic_mmHg, 1e-6);
+  // The EP and mechanics clocks sum different steps, so after beats a checkpoint has them apart
+  // by their rounding (over 1e-9 ms at 3,400 ms): loaded; a tenth of an EP step apart: refused.
+  saved.put("mechanics.t_ms", 40 + 3e-8);
+  saved.write(file);
+  EXPECT_NO_THROW(b.load_state(io::StateArrays::read(file)));
+  saved.put("mechanics.t_ms", 40.005);
+  saved.write(file);
+  EXPECT_THROW(b.load_state(io::StateArrays::read(file)), Error);
   // A state file of another model names the array that does not fit.
   io::StateArrays other;
   other.put("ep.t_ms", 0.0);
