@@ -27,6 +27,26 @@ nlohmann::json json_of(const std::filesystem::path& f) {
   return nlohmann::json::parse(std::ifstream(f));
 }
 
+// One column of a run's CSV table, by its header name.
+std::vector<double> csv_column(const std::filesystem::path& file, const std::string& column) {
+  std::ifstream csv(file);
+  std::string line, cell;
+  std::getline(csv, line);
+  long index = 0;
+  for (std::istringstream h(line); std::getline(h, cell, ',') && cell != column;) ++index;
+  std::vector<double> values;
+  if (cell != column) {
+    ADD_FAILURE() << file << " has no column " << column;
+    return values;
+  }
+  while (std::getline(csv, line)) {
+    std::istringstream r(line);
+    for (long k = 0; k <= index; ++k) std::getline(r, cell, ',');
+    values.push_back(std::strtod(cell.c_str(), nullptr));
+  }
+  return values;
+}
+
 } // namespace
 
 TEST(Cli, HelpListsTheSubcommands) {
@@ -439,30 +459,15 @@ TEST(MechCirculation, CirculationSettingsSetTheVenousResistance) {
         << beatfield::test::read_text(dir / "log.txt");
     const auto m = json_of(out / "metrics.json");
     ASSERT_TRUE(m["converged"].get<bool>());
-    std::ifstream csv(out / "circulation.csv");
-    std::string line, cell;
-    std::getline(csv, line);
-    std::vector<std::string> header;
-    for (std::istringstream h(line); std::getline(h, cell, ',');) header.push_back(cell);
-    auto column = [&](const std::string& name) {
-      const auto it = std::find(header.begin(), header.end(), name);
-      EXPECT_NE(it, header.end()) << name;
-      return it - header.begin();
-    };
-    const auto t = column("t_ms"), ven = column("p_sysven_mmhg"), ra = column("p_ra_mmhg");
-    std::vector<std::vector<double>> rows;
-    while (std::getline(csv, line)) {
-      std::vector<double> v;
-      for (std::istringstream r(line); std::getline(r, cell, ',');)
-        v.push_back(std::strtod(cell.c_str(), nullptr));
-      rows.push_back(v);
-    }
+    const auto t = csv_column(out / "circulation.csv", "t_ms"),
+               ven = csv_column(out / "circulation.csv", "p_sysven_mmhg"),
+               ra = csv_column(out / "circulation.csv", "p_ra_mmhg");
     // The last beat: 850 samples at 1 ms.
-    ASSERT_GE(rows.size(), 850u);
+    ASSERT_GE(t.size(), 850u);
     double drop = 0;
-    for (size_t k = rows.size() - 850; k < rows.size(); ++k) drop += rows[k][ven] - rows[k][ra];
+    for (size_t k = t.size() - 850; k < t.size(); ++k) drop += ven[k] - ra[k];
     drop /= 850;
-    EXPECT_NEAR(rows.back()[t] - rows[rows.size() - 850][t], 849, 1e-9);
+    EXPECT_NEAR(t.back() - t[t.size() - 850], 849, 1e-9);
     const double flow_mL_per_s =
         (m["lv_edv_ml"].get<double>() - m["lv_esv_ml"].get<double>()) / 0.85;
     // 1%: the beat is periodic to 1e-3 and the mean is a rectangle rule over 1 ms samples (the
@@ -618,18 +623,8 @@ TEST(Cli, DynamicBeatOnTheCoarseModelMovesTheConductorEveryFrame) {
             0)
       << beatfield::test::read_text(dir / "log_resistive.txt");
   EXPECT_EQ(json_of(resistive / "metrics.json")["reload_from_cache"].get<double>(), 1.0);
-  auto first_row = [](const std::filesystem::path& csv, const std::string& column) {
-    std::istringstream in(beatfield::test::read_text(csv));
-    std::string header, row, name, cell;
-    std::getline(in, header), std::getline(in, row);
-    std::istringstream h(header), r(row);
-    while (std::getline(h, name, ',') && std::getline(r, cell, ','))
-      if (name == column) return std::stod(cell);
-    ADD_FAILURE() << csv << " has no column " << column;
-    return 0.0;
-  };
-  EXPECT_EQ(first_row(resistive / "circulation.csv", "v_lv_ml"),
-            first_row(out / "circulation.csv", "v_lv_ml"));
-  EXPECT_GT(first_row(resistive / "circulation.csv", "p_aorta_mmhg"),
-            first_row(out / "circulation.csv", "p_aorta_mmhg") + 5);
+  EXPECT_EQ(csv_column(resistive / "circulation.csv", "v_lv_ml").at(0),
+            csv_column(out / "circulation.csv", "v_lv_ml").at(0));
+  EXPECT_GT(csv_column(resistive / "circulation.csv", "p_aorta_mmhg").at(0),
+            csv_column(out / "circulation.csv", "p_aorta_mmhg").at(0) + 5);
 }
