@@ -106,7 +106,8 @@ void Land2017::step(int n, double dt, const double* cai, const double* stretch, 
   for (int i = 0; i < n; ++i) {
     double y[kNumStates];
     for (int k = 0; k < kNumStates; ++k) y[k] = states[static_cast<size_t>(k) * n + i];
-    linear_rates(y, cai[i], stretch[i], rate[i]).advance(y, dt);
+    advance_midpoint<kNumStates>(
+        y, dt, [&](const double* x) { return linear_rates(x, cai[i], stretch[i], rate[i]); });
     for (int k = 0; k < kNumStates; ++k) states[static_cast<size_t>(k) * n + i] = y[k];
     tension[i] = tension_kPa(y, stretch[i]);
   }

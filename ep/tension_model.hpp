@@ -67,6 +67,17 @@ template <int N> struct LinearRates {
   }
 };
 
+// Exponential midpoint step (second order, Perego & Veneziani 2009's second-order Rush-Larsen
+// idea): the coefficients at the state half a step on, applied from the start. `rates(y)` gives
+// the LinearRates at state y (inputs frozen). The frozen-coefficient step alone is first order:
+// at Land's crossbridge rates (0.36 /ms) it lags by about 2% of a twitch at 0.25 ms steps.
+template <int N, class Rates> void advance_midpoint(double* y, double h, const Rates& rates) {
+  double half[N];
+  std::copy_n(y, N, half);
+  rates(half).advance(half, 0.5 * h);
+  rates(half).advance(y, h);
+}
+
 // Model ids: land2017, rice2008, scaled to the reference tension t_ref_kPa (both papers: 120 kPa).
 // Throws Error listing them for an unknown id.
 std::unique_ptr<TensionModel> make_tension_model(const std::string& id, double t_ref_kPa = 120);

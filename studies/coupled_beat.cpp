@@ -468,6 +468,7 @@ CoupledBeatCost run_coupled_beat(const Config& cfg, RunFolder& run, bool quiet, 
                           : rate == "implicit" ? Rate::implicit
                                                : Rate::zero;
   settings.reference_stretch = cfg.get_double("mech.tension_reference_stretch");
+  settings.tension_dt_ms = cfg.get_double("mech.tension_dt_ms");
   const std::vector<int> ventricular_nodes = regions[0].nodes, atrial_nodes = regions[1].nodes;
   ElectromechanicalBeat beat(ep, std::move(regions), mapping, solid, coupling, settings);
   // Atrial systole from the FE atria's own tension (the 0D loop's atrial timing is not theirs).

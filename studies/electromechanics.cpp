@@ -123,6 +123,28 @@ void ElectromechanicalBeat::update_fibre_kinematics() {
                             stretch_rate_);
 }
 
+void ElectromechanicalBeat::advance_tension(const Eigen::VectorXd& cai, double dt) {
+  const bool lagged = settings_.stretch_rate == ElectromechanicsSettings::StretchRate::lagged;
+  for (Region& r : regions_) {
+    const std::vector<int>& nodes = r.where.nodes;
+    for (size_t j = 0; j < nodes.size(); ++j)
+      r.cai[j] = cai[nodes[j]], r.stretch[j] = settings_.reference_stretch * stretch_[nodes[j]],
+      r.rate[j] = lagged ? settings_.reference_stretch * stretch_rate_[nodes[j]] : 0.0;
+    const int m = static_cast<int>(nodes.size()), trpn = r.where.model->troponin_index();
+    if (strongly_coupled_ && trpn >= 0)
+      for (int j = 0; j < m; ++j) troponin_rate_[nodes[j]] = r.states[trpn * m + j];
+    r.where.model->step(m, dt, r.cai.data(), r.stretch.data(), r.rate.data(), r.states.data(),
+                        r.tension.data());
+    for (int j = 0; j < m; ++j) tension_[nodes[j]] = r.tension[j];
+    // Strong coupling: the calcium troponin took up over this step leaves the cytosol over the
+    // next one.
+    if (strongly_coupled_ && trpn >= 0)
+      for (int j = 0; j < m; ++j)
+        troponin_rate_[nodes[j]] = (r.states[trpn * m + j] - troponin_rate_[nodes[j]]) / dt;
+  }
+  if (strongly_coupled_) ep_.set_troponin_rate(troponin_rate_);
+}
+
 ElectromechanicalStep ElectromechanicalBeat::step() {
   ElectromechanicalStep rep;
   const double t0 = coupling_.time_ms(), t1 = t0 + settings_.dt_ms;
@@ -132,33 +154,22 @@ ElectromechanicalStep ElectromechanicalBeat::step() {
     update_fibre_kinematics();
     rep.tension_s += seconds_since(start);
   }
+  Eigen::VectorXd calcium_time = Eigen::VectorXd::Zero(ep_.num_nodes()); // mM ms
+  double span_ms = 0; // EP time since the last tension step
   while (ep_.time_ms() < t1 - kClockTolerance_ms) {
     const double before = ep_.time_ms();
     auto start = std::chrono::steady_clock::now();
     ep_.step();
     rep.ep_s += seconds_since(start);
     start = std::chrono::steady_clock::now();
-    const Eigen::VectorXd cai = ep_.calcium_mM();
-    for (Region& r : regions_) {
-      const std::vector<int>& nodes = r.where.nodes;
-      const bool lagged = settings_.stretch_rate == ElectromechanicsSettings::StretchRate::lagged;
-      for (size_t j = 0; j < nodes.size(); ++j)
-        r.cai[j] = cai[nodes[j]], r.stretch[j] = settings_.reference_stretch * stretch_[nodes[j]],
-        r.rate[j] = lagged ? settings_.reference_stretch * stretch_rate_[nodes[j]] : 0.0;
-      const int m = static_cast<int>(nodes.size()), trpn = r.where.model->troponin_index();
-      const double dt = ep_.time_ms() - before;
-      if (strongly_coupled_ && trpn >= 0)
-        for (int j = 0; j < m; ++j) troponin_rate_[nodes[j]] = r.states[trpn * m + j];
-      r.where.model->step(m, dt, r.cai.data(), r.stretch.data(), r.rate.data(), r.states.data(),
-                          r.tension.data());
-      for (int j = 0; j < m; ++j) tension_[nodes[j]] = r.tension[j];
-      // Strong coupling: the calcium troponin took up in this sub-step leaves the next one's
-      // cytosol.
-      if (strongly_coupled_ && trpn >= 0)
-        for (int j = 0; j < m; ++j)
-          troponin_rate_[nodes[j]] = (r.states[trpn * m + j] - troponin_rate_[nodes[j]]) / dt;
+    const double h = ep_.time_ms() - before;
+    calcium_time += h * ep_.calcium_mM();
+    span_ms += h;
+    if (span_ms >= settings_.tension_dt_ms - kClockTolerance_ms ||
+        ep_.time_ms() >= t1 - kClockTolerance_ms) {
+      advance_tension(calcium_time / span_ms, span_ms);
+      calcium_time.setZero(), span_ms = 0;
     }
-    if (strongly_coupled_) ep_.set_troponin_rate(troponin_rate_);
     rep.tension_s += seconds_since(start);
   }
   const bool implicit = settings_.stretch_rate == ElectromechanicsSettings::StretchRate::implicit;

@@ -25,6 +25,12 @@ struct ElectromechanicsSettings {
   // sarcomere; a reference above slack, e.g. one unloaded only part of the way, is above 1): they
   // see the solid's stretch and its rate times this.
   double reference_stretch = 1.0;
+  // The tension models' own step (ms): they advance once per this much EP time, on the calcium
+  // averaged over its sub-steps (their fastest rate, Land's troponin binding near peak calcium, is
+  // about 1 /ms, against ORd's 0.02-0.05 ms steps); the strongly coupled cells take the binding
+  // rate of the last tension step. At most an EP step (the default 0): after every EP sub-step.
+  // A coupling step always ends with a tension step.
+  double tension_dt_ms = 0;
 };
 
 struct ElectromechanicalStep {
@@ -35,10 +41,11 @@ struct ElectromechanicalStep {
 };
 
 // The electromechanical heart beat as in the reference study: per step, the
-// monodomain advances in its sub-steps and after each the tension model at every EP node, driven
-// by the node's Ca_i and by the fibre stretch and stretch rate of the mechanics at the step's
-// start (where the EP regions leave their troponin to the tension model, its binding rate goes
-// back to the cells for the next sub-step: strong coupling); the end-of-step tension goes to the
+// monodomain advances in its sub-steps and, after each or each tension step's worth of them, the
+// tension model at every EP node, driven by the node's Ca_i and by the fibre stretch and stretch
+// rate of the mechanics at the step's start (where the EP regions leave their troponin to the
+// tension model, its binding rate goes back to the cells for the next sub-steps: strong
+// coupling); the end-of-step tension goes to the
 // mechanics Gauss points, and the Newmark step of the
 // solid with its cavities coupled to the closed-loop circulation follows. A mechanics step that
 // fails is retried as 2, 4, ... sub-steps with the same tension (EP is not repeated); the next
@@ -76,6 +83,9 @@ public:
 private:
   // The fibre stretch and its rate at the EP nodes from the solid's current state.
   void update_fibre_kinematics();
+  // The tension models over dt_ms at the nodes' calcium `cai_mM` (and the kinematics of the
+  // step's start); the strongly coupled cells' binding rate follows.
+  void advance_tension(const Eigen::VectorXd& cai_mM, double dt_ms);
   // A region's model state (SoA over its nodes) and its inputs gathered per sub-step.
   struct Region {
     TensionRegion where;

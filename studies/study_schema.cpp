@@ -280,6 +280,10 @@ const Schema& study_schema() {
                          "that the apex is held and the base descends (Strocchi et al. 2020), "
                          "the atria's springs as in the inflation, which keeps uniform springs; "
                          "the diastatic force is kept"));
+    s.add(number_setting("mech.tension_dt_ms", 0.25, "ms", 0, 10,
+                         "the tension models' step: once per this much EP time, on its mean "
+                         "calcium (at most an EP step: after every EP sub-step; a coupling step "
+                         "ends with one)"));
     s.add(number_setting("mech.tension_reference_stretch", 1.1, "", 0.5, 2,
                          "fibre stretch of the solid's reference as the tension models see it "
                          "(their 1 is the slack sarcomere; the unloaded reference lies only 10% "

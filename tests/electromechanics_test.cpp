@@ -240,15 +240,18 @@ TEST(Electromechanics, StrongCouplingWithOHaraRudysTroponinAffinityKeepsItsCalci
                Error);
 }
 
-// A tension model that keeps the fibre stretch and rate of its last step (what the beat gave it).
+// A tension model that keeps the fibre stretch and rate of its last step (what the beat gave it)
+// and counts its steps.
 class InputRecorder : public ep::TensionModel {
 public:
   explicit InputRecorder(const ep::TensionModel& inner) : inner_(inner) {}
   std::string id() const override { return inner_.id(); }
   std::vector<std::string> state_names() const override { return inner_.state_names(); }
   std::vector<double> initial_state() const override { return inner_.initial_state(); }
+  int troponin_index() const override { return inner_.troponin_index(); }
   void step(int n, double dt_ms, const double* cai_mM, const double* stretch, const double* rate,
             double* states, double* tension_kPa) const override {
+    ++steps;
     stretch_.assign(stretch, stretch + n), rate_.assign(rate, rate + n);
     inner_.step(n, dt_ms, cai_mM, stretch, rate, states, tension_kPa);
   }
@@ -265,6 +268,7 @@ public:
   Eigen::VectorXd rate() const {
     return Eigen::Map<const Eigen::VectorXd>(rate_.data(), rate_.size());
   }
+  mutable int steps = 0;
 
 private:
   const ep::TensionModel& inner_;
@@ -303,6 +307,54 @@ TEST(Electromechanics, TensionModelsSeeTheStretchOfAReferenceAboveSlack) {
       ratio, ejected_b, ejected_a);
   EXPECT_GT(ratio, 1.23); // h alone; the lower Ca50 adds to it while the calcium rises
   EXPECT_LT(ejected_b, ejected_a);
+}
+
+TEST(Electromechanics, TensionOnItsOwnStepFollowsTheTensionOfEveryEpStep) {
+  // ORd cells strongly coupled to Land 2017 (as the heart), all stimulated at 20 ms: the tension
+  // models stepped every 0.25 ms on the mean calcium of the 12.5 EP steps (0.02 ms) within,
+  // against after every EP step, over the twitch's steep rise. What is left is the strong
+  // coupling's lag (the cells take the troponin's uptake of the last tension step, not of the
+  // last EP step; Land's binding runs at up to 1 /ms): measured 0.96% of the tension's peak and
+  // 0.39% of the calcium's, bound at twice that. Ten times the step, capped at the 2 ms coupling
+  // step, leaves that bound (measured 4.5% and 4.0%).
+  const auto land = ep::make_tension_model("land2017");
+  auto run = [&](double tension_dt_ms, double& tension_error, double& calcium_error) {
+    EllipsoidLv every("ord-endo", true), own("ord-endo", true);
+    own.settings.tension_dt_ms = tension_dt_ms;
+    const InputRecorder counted(*land);
+    ElectromechanicalBeat a(*every.monodomain, *land, *every.mapping, *every.solid, *every.coupled,
+                            every.settings);
+    ElectromechanicalBeat b(*own.monodomain, counted, *own.mapping, *own.solid, *own.coupled,
+                            own.settings);
+    counted.steps = 0; // the troponin's steady state at the start took steps of its own
+    double peak_tension = 0, peak_calcium = 0;
+    tension_error = calcium_error = 0;
+    while (a.time_ms() < 60 - 1e-9) {
+      EXPECT_TRUE(a.step().converged);
+      EXPECT_TRUE(b.step().converged);
+      peak_tension = std::max(peak_tension, a.tension_kPa().maxCoeff());
+      peak_calcium = std::max(peak_calcium, every.monodomain->calcium_mM().maxCoeff());
+      tension_error =
+          std::max(tension_error, (a.tension_kPa() - b.tension_kPa()).cwiseAbs().maxCoeff());
+      calcium_error = std::max(
+          calcium_error,
+          (every.monodomain->calcium_mM() - own.monodomain->calcium_mM()).cwiseAbs().maxCoeff());
+    }
+    EXPECT_GT(peak_tension, 0.5); // the comparison covers the rise of the twitch
+    tension_error /= peak_tension, calcium_error /= peak_calcium;
+    return counted.steps;
+  };
+  double tension_error, calcium_error, coarse_tension, coarse_calcium;
+  EXPECT_EQ(run(0.25, tension_error, calcium_error), 240); // 60 ms in steps of 0.25 ms
+  std::printf("tension every 0.25 ms against every EP step: tension %.2e, Ca_i %.2e of the peak\n",
+              tension_error, calcium_error);
+  EXPECT_LT(tension_error, 2e-2);
+  EXPECT_LT(calcium_error, 8e-3);
+  run(2.5, coarse_tension, coarse_calcium); // capped at the 2 ms coupling step
+  std::printf("tension every 2 ms: tension %.2e, Ca_i %.2e of the peak\n", coarse_tension,
+              coarse_calcium);
+  EXPECT_GT(coarse_tension, 2e-2);
+  EXPECT_GT(coarse_calcium, 8e-3);
 }
 
 TEST(Electromechanics, ARestartFromTheSavedStateRepeatsTheUninterruptedBeat) {
