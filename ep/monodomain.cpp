@@ -39,6 +39,7 @@ MonodomainSolver::MonodomainSolver(const TetMesh& mesh, const CellTensor& sigma,
   }
   A_ = M + cfg_.theta * cfg_.dt_ms * K;
   B_ = M - (1 - cfg_.theta) * cfg_.dt_ms * K;
+  if (cfg_.rest_dt_ms > cfg_.dt_ms) K_ = std::move(K), M_ = std::move(M);
   solver_ = make_linear_solver(cfg_.solver);
   solver_->compute(A_);
   v_.resize(n_);
@@ -109,6 +110,7 @@ void MonodomainSolver::save_state(io::StateArrays& out, const std::string& prefi
   out.put(prefix + ".activation_ms", activation_);
   out.put(prefix + ".repolarisation_ms", repolarisation_);
   out.put(prefix + ".peak_mV", peak_);
+  out.put(prefix + ".resting", resting_ ? 1.0 : 0.0);
   for (size_t k = 0; k < regions_.size(); ++k) {
     out.put(prefix + ".region" + std::to_string(k) + "_states", regions_[k].states);
     if (!regions_[k].troponin_rate.empty())
@@ -122,6 +124,8 @@ void MonodomainSolver::load_state(const io::StateArrays& in, const std::string& 
   activation_ = in.vector(prefix + ".activation_ms", n_);
   repolarisation_ = in.vector(prefix + ".repolarisation_ms", n_);
   peak_ = in.vector(prefix + ".peak_mV", n_);
+  // Saved before rest steps existed: the first step finds out.
+  resting_ = in.contains(prefix + ".resting") && in.scalar(prefix + ".resting") > 0;
   for (size_t k = 0; k < regions_.size(); ++k) {
     Region& r = regions_[k];
     r.states = in.get(prefix + ".region" + std::to_string(k) + "_states",
@@ -159,7 +163,7 @@ void MonodomainSolver::ionic_step(double dt) {
   // depolarises in the cell-model convention.
   const double to_membrane = 1.0 / (10.0 * cfg_.chi_per_mm * cfg_.cm_uF_per_cm2);
   for (const auto& [s, nodes] : stimuli_)
-    if (s.active(t_ms_ + 0.5 * cfg_.dt_ms))
+    if (s.active(t_ms_ + 0.5 * dt))
       for (int i : nodes) i_stim_[i] -= s.strength_uA_per_cm3 * to_membrane;
   for (Region& r : regions_) {
     const int nr = static_cast<int>(r.nodes.size());
@@ -175,51 +179,68 @@ void MonodomainSolver::ionic_step(double dt) {
   ionic_s_ += seconds_since(t0);
 }
 
-void MonodomainSolver::diffusion_step() {
+void MonodomainSolver::diffusion_step(double dt) {
   const auto t0 = std::chrono::steady_clock::now();
-  rhs_ = B_ * v_;
+  const bool rest = dt != cfg_.dt_ms;
+  if (rest && !rest_solver_) {
+    rest_A_ = M_ + cfg_.theta * dt * K_;
+    rest_B_ = M_ - (1 - cfg_.theta) * dt * K_;
+    rest_solver_ = make_linear_solver(cfg_.solver);
+    rest_solver_->compute(rest_A_);
+  }
+  LinearSolver& solver = rest ? *rest_solver_ : *solver_;
+  rhs_ = (rest ? rest_B_ : B_) * v_;
   // Warm start from the post-reaction potential: A ~ M for small dt, so it is within O(dt D) of the
   // answer.
   v_next_ = v_;
-  solver_->solve(rhs_, v_next_);
+  solver.solve(rhs_, v_next_);
   v_.swap(v_next_);
   diffusion_s_ += seconds_since(t0);
   ++steps_;
-  iterations_ += solver_->last_iterations();
+  iterations_ += solver.last_iterations();
 }
 
-void MonodomainSolver::step() {
+void MonodomainSolver::step(double limit_ms) {
+  double dt = cfg_.dt_ms;
+  if (resting_ && cfg_.rest_dt_ms > dt && t_ms_ + cfg_.rest_dt_ms <= limit_ms + 1e-9 * dt &&
+      std::none_of(stimuli_.begin(), stimuli_.end(), [&](const auto& s) {
+        return s.first.acts_within(t_ms_, t_ms_ + cfg_.rest_dt_ms);
+      }))
+    dt = cfg_.rest_dt_ms;
   v_old_ = v_; // member buffer: no allocation per step
   const Eigen::VectorXd& v_old = v_old_;
   if (cfg_.splitting == "strang") {
-    ionic_step(0.5 * cfg_.dt_ms);
-    diffusion_step();
-    ionic_step(0.5 * cfg_.dt_ms);
+    ionic_step(0.5 * dt);
+    diffusion_step(dt);
+    ionic_step(0.5 * dt);
   } else {
-    ionic_step(cfg_.dt_ms);
-    diffusion_step();
+    ionic_step(dt);
+    diffusion_step(dt);
   }
   const Eigen::VectorXd& v = v_;
+  double fastest = 0; // mV/ms
   for (int i = 0; i < n_; ++i) {
     if (!std::isfinite(v(i)))
       throw Error("monodomain: non-finite potential at node " + std::to_string(i) +
                   ", t = " + std::to_string(t_ms_) + " ms (time step too large?)");
+    fastest = std::max(fastest, std::abs(v(i) - v_old(i)) / dt);
     if (std::isnan(activation_(i))) {
       const double up = cfg_.activation_threshold_mV;
       if (v_old(i) < up && v(i) >= up)
-        activation_(i) = t_ms_ + cfg_.dt_ms * (up - v_old(i)) / (v(i) - v_old(i));
+        activation_(i) = t_ms_ + dt * (up - v_old(i)) / (v(i) - v_old(i));
     } else if (std::isnan(repolarisation_(i))) {
       peak_(i) = std::max(peak_(i), v(i));
       const double level = peak_(i) - 0.9 * (peak_(i) - rest_(i));
       if (v_old(i) >= level && v(i) < level)
-        repolarisation_(i) = t_ms_ + cfg_.dt_ms * (v_old(i) - level) / (v_old(i) - v(i));
+        repolarisation_(i) = t_ms_ + dt * (v_old(i) - level) / (v_old(i) - v(i));
     }
   }
-  t_ms_ += cfg_.dt_ms;
+  resting_ = fastest < cfg_.rest_rate_mV_per_ms;
+  t_ms_ += dt;
 }
 
 void MonodomainSolver::advance_to(double t) {
-  while (t_ms_ < t - 1e-9 * cfg_.dt_ms) step();
+  while (t_ms_ < t - 1e-9 * cfg_.dt_ms) step(t);
 }
 
 Eigen::VectorXd MonodomainSolver::calcium_mM() const {

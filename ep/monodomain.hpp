@@ -7,6 +7,7 @@
 #include "ep/ionic_model.hpp"
 #include "ep/stimulus.hpp"
 
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -22,6 +23,10 @@ struct MonodomainSettings {
   double chi_per_mm = 140; // surface-to-volume ratio
   double cm_uF_per_cm2 = 1;
   double activation_threshold_mV = 0; // upward crossing that counts as activation (Niederer 2011)
+  // Longer steps at rest: once no node's potential changed faster than rest_rate_mV_per_ms over
+  // the last step, steps of rest_dt_ms (when above dt_ms) while no stimulus acts within them.
+  double rest_dt_ms = 0;
+  double rest_rate_mV_per_ms = 0.05;
   LinearSolverOptions solver{"cg", 1e-6, 10000};
 };
 
@@ -57,8 +62,11 @@ public:
   void set_troponin_rate(const Eigen::VectorXd& rate_per_ms);
   // Nodes of the regions with external troponin, ascending.
   std::vector<int> troponin_coupled_nodes() const;
-  void step(); // advance by dt
+  // Advance by dt, or at rest by the rest step where that ends by `limit_ms`.
+  void step(double limit_ms = std::numeric_limits<double>::infinity());
   void advance_to(double t_ms);
+  // Whether the last step found the tissue at rest (the next may be a rest step).
+  bool resting() const { return resting_; }
 
   double time_ms() const { return t_ms_; }
   // What evolves (time, Vm, every cell's state, activation and APD bookkeeping) as arrays named
@@ -84,7 +92,8 @@ public:
 
 private:
   void ionic_step(double dt);
-  void diffusion_step();
+  // The theta scheme over dt_ms (the rest step's system is built at its first use).
+  void diffusion_step(double dt_ms);
 
   struct Region {
     const IonicModel* model;
@@ -101,8 +110,12 @@ private:
   std::vector<Region> regions_;
   Eigen::VectorXd v_;          // potential at every node (mV)
   std::vector<double> i_stim_; // per node, uA/uF
+  SparseMatrix K_, M_;         // diffusion (scaled by 1 / (chi Cm)) and mass
   SparseMatrix A_, B_;         // A = M + theta dt K, B = M - (1 - theta) dt K
   std::unique_ptr<LinearSolver> solver_;
+  SparseMatrix rest_A_, rest_B_; // the same for the rest step
+  std::unique_ptr<LinearSolver> rest_solver_;
+  bool resting_ = false;
   Eigen::VectorXd rhs_, v_next_, v_old_, activation_, repolarisation_, peak_, rest_;
   std::vector<std::pair<Stimulus, std::vector<int>>> stimuli_;
   double t_ms_ = 0, diffusion_s_ = 0, ionic_s_ = 0;

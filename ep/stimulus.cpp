@@ -50,4 +50,13 @@ bool Stimulus::active(double t) const {
   return local - k * cycle_length_ms < duration_ms;
 }
 
+bool Stimulus::acts_within(double t0, double t1) const {
+  for (int k = 0; k < count; ++k) {
+    const double on = start_ms + k * cycle_length_ms;
+    if (on <= t1 && on + duration_ms >= t0) return true;
+    if (cycle_length_ms <= 0 || on > t1) break;
+  }
+  return false;
+}
+
 } // namespace beatfield::ep

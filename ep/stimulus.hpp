@@ -23,6 +23,8 @@ struct Stimulus {
   // Nodes of `mesh` in the region (tolerance 1e-9 mm on boxes and spheres).
   std::vector<int> select(const TetMesh& mesh) const;
   bool active(double t_ms) const;
+  // Whether it acts at some time of [t0_ms, t1_ms].
+  bool acts_within(double t0_ms, double t1_ms) const;
 };
 
 } // namespace beatfield::ep

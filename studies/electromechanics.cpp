@@ -159,7 +159,7 @@ ElectromechanicalStep ElectromechanicalBeat::step() {
   while (ep_.time_ms() < t1 - kClockTolerance_ms) {
     const double before = ep_.time_ms();
     auto start = std::chrono::steady_clock::now();
-    ep_.step();
+    ep_.step(t1);
     rep.ep_s += seconds_since(start);
     start = std::chrono::steady_clock::now();
     const double h = ep_.time_ms() - before;

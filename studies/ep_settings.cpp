@@ -5,6 +5,8 @@ namespace beatfield {
 ep::MonodomainSettings monodomain_settings(const Config& c) {
   ep::MonodomainSettings s;
   s.dt_ms = c.get_double("ep.dt_ms");
+  s.rest_dt_ms = c.get_double("ep.rest_dt_ms");
+  s.rest_rate_mV_per_ms = c.get_double("ep.rest_rate_mV_per_ms");
   s.theta = c.get_double("ep.theta");
   s.splitting = c.get_string("ep.splitting");
   s.lumped_mass = c.get_bool("ep.lumped_mass");

@@ -13,6 +13,9 @@ ReloadCache::ReloadCache(const Config& cfg, const std::string& model_hash) {
     if (all.contains(section)) key_[section] = all.at(section);
   for (const auto& [section, name] : {std::pair{"model", "cache_dir"},
                                       {"ep", "cache_dir"},
+                                      {"ep", "rest_dt_ms"}, // act in the beat only
+                                      {"ep", "rest_rate_mV_per_ms"},
+                                      {"mech", "tension_dt_ms"},
                                       {"mech", "output_every_ms"},
                                       {"mech", "tether_beat_scale"}, // act after the inflation
                                       {"mech", "robin_beat_scale"},

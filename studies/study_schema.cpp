@@ -61,6 +61,13 @@ const Schema& study_schema() {
     s.add(number_setting("ep.dt_ms", 0.05, "ms", 1e-4, 1,
                          "monodomain time step (the coarse beat's leads at 0.02 ms correlate with "
                          "these at r >= 0.9994, docs/ep.md)"));
+    s.add(number_setting("ep.rest_dt_ms", 0.5, "ms", 0, 10,
+                         "monodomain step while the tissue rests (no node's potential changing "
+                         "faster than ep.rest_rate_mV_per_ms, no stimulus within the step); at "
+                         "most ep.dt_ms: always ep.dt_ms"));
+    s.add(number_setting("ep.rest_rate_mV_per_ms", 0.05, "mV/ms", 0, 10,
+                         "fastest potential change over a step that counts as rest (the coarse "
+                         "beat's nodes settle below 0.03 mV/ms 40 ms after repolarising)"));
     s.add(number_setting("ep.theta", 0.5, "", 0.5, 1,
                          "diffusion time scheme: 0.5 Crank-Nicolson, 1 backward Euler"));
     s.add(choice_setting("ep.splitting", "godunov", {"godunov", "strang"},

@@ -108,6 +108,10 @@ TEST(Monodomain, StimulusWindowsAndRegions) {
   EXPECT_FALSE(s.active(12.1));
   EXPECT_TRUE(s.active(110.5));
   EXPECT_FALSE(s.active(210.5)); // only two pulses
+  EXPECT_TRUE(s.acts_within(9, 10.5));
+  EXPECT_FALSE(s.acts_within(12.5, 109.9));
+  EXPECT_TRUE(s.acts_within(105, 110.2));
+  EXPECT_FALSE(s.acts_within(112.5, 400)); // after the last pulse
   const TetMesh m = make_box_mesh(2, 2, 2, 2, 2, 2);
   s.region = ep::Stimulus::Region::Sphere;
   s.radius_mm = 1.0;
@@ -139,6 +143,52 @@ TEST(Monodomain, TissueApd90MatchesTheIsolatedCell) {
   const double apd_tissue = solver.apd90_ms()(mid);
   std::printf("APD90 cell %.1f ms, tissue (x = 5 mm) %.1f ms\n", apd_cell, apd_tissue);
   EXPECT_NEAR(apd_tissue, apd_cell, 0.05 * apd_cell);
+}
+
+TEST(Monodomain, RestStepsBetweenBeatsKeepTheNextBeat) {
+  // An ORd strand paced twice, 500 ms apart: between the beats the tissue rests, and 0.5 ms steps
+  // there (ten EP steps) must leave the second beat as it is with 0.05 ms steps throughout: the
+  // rest steps stop before the second stimulus and at every sampled time the potential agrees
+  // within 0.2 mV (measured 0.05 mV; the upstroke moves 1 mV per 0.01 ms), with far fewer steps.
+  const auto model = ep::make_ionic_model("ord-endo");
+  const TetMesh m = make_box_mesh(10, 0.5, 0.5, 20, 1, 1);
+  const Eigen::Matrix3d sigma = 0.13 * Eigen::Matrix3d::Identity();
+  ep::Stimulus stim;
+  stim.hi_mm = Eigen::Vector3d(1, 0.5, 0.5);
+  stim.cycle_length_ms = 500, stim.count = 2, stim.start_ms = 5;
+  auto run = [&](double rest_dt_ms, std::vector<Eigen::VectorXd>& samples) {
+    ep::MonodomainSettings s;
+    s.dt_ms = 0.05, s.rest_dt_ms = rest_dt_ms;
+    ep::MonodomainSolver solver(
+        m, [&](int) { return sigma; }, *model, s);
+    solver.add_stimulus(stim);
+    int steps = 0, rest_steps = 0;
+    for (double t = 10; t <= 900 + 1e-9; t += 10) {
+      while (solver.time_ms() < t - 1e-9) {
+        const double before = solver.time_ms();
+        solver.step(t);
+        ++steps, rest_steps += solver.time_ms() - before > 0.1;
+        // The second stimulus (505-507 ms) is met in 0.05 ms steps.
+        if (solver.time_ms() > 505 + 1e-9 && before < 507 - 1e-9)
+          EXPECT_NEAR(solver.time_ms() - before, 0.05, 1e-9);
+      }
+      samples.push_back(solver.potential_mV());
+    }
+    return std::pair{steps, rest_steps};
+  };
+  std::vector<Eigen::VectorXd> every, rest;
+  const auto [steps_every, none] = run(0, every);
+  const auto [steps_rest, rest_steps] = run(0.5, rest);
+  EXPECT_EQ(none, 0);
+  EXPECT_GT(rest[59].maxCoeff(), 0); // at 600 ms the second beat is in its plateau
+  double worst = 0;
+  for (size_t k = 0; k < every.size(); ++k)
+    worst = std::max(worst, (every[k] - rest[k]).cwiseAbs().maxCoeff());
+  std::printf("rest steps: %d of %d steps (%d without), largest difference %.3f mV\n", rest_steps,
+              steps_rest, steps_every, worst);
+  EXPECT_GT(rest_steps, 200); // at rest for more than 100 ms between the beats
+  EXPECT_LT(steps_rest, 0.8 * steps_every);
+  EXPECT_LT(worst, 0.2);
 }
 
 namespace {
