@@ -218,12 +218,12 @@ void MonodomainSolver::step(double limit_ms) {
     diffusion_step(dt);
   }
   const Eigen::VectorXd& v = v_;
-  double fastest = 0; // mV/ms
+  double fastest = 0, highest = -std::numeric_limits<double>::infinity(); // mV/ms, mV
   for (int i = 0; i < n_; ++i) {
     if (!std::isfinite(v(i)))
       throw Error("monodomain: non-finite potential at node " + std::to_string(i) +
                   ", t = " + std::to_string(t_ms_) + " ms (time step too large?)");
-    fastest = std::max(fastest, std::abs(v(i) - v_old(i)) / dt);
+    fastest = std::max(fastest, std::abs(v(i) - v_old(i)) / dt), highest = std::max(highest, v(i));
     if (std::isnan(activation_(i))) {
       const double up = cfg_.activation_threshold_mV;
       if (v_old(i) < up && v(i) >= up)
@@ -235,7 +235,8 @@ void MonodomainSolver::step(double limit_ms) {
         repolarisation_(i) = t_ms_ + dt * (v_old(i) - level) / (v_old(i) - v(i));
     }
   }
-  resting_ = fastest < cfg_.rest_rate_mV_per_ms;
+  // A plateau can be nearly flat too: rest needs every node below the activation threshold.
+  resting_ = fastest < cfg_.rest_rate_mV_per_ms && highest < cfg_.activation_threshold_mV;
   t_ms_ += dt;
 }
 

@@ -24,7 +24,8 @@ struct MonodomainSettings {
   double cm_uF_per_cm2 = 1;
   double activation_threshold_mV = 0; // upward crossing that counts as activation (Niederer 2011)
   // Longer steps at rest: once no node's potential changed faster than rest_rate_mV_per_ms over
-  // the last step, steps of rest_dt_ms (when above dt_ms) while no stimulus acts within them.
+  // the last step and every node is below the activation threshold, steps of rest_dt_ms (when
+  // above dt_ms) while no stimulus acts within them.
   double rest_dt_ms = 0;
   double rest_rate_mV_per_ms = 0.05;
   LinearSolverOptions solver{"cg", 1e-6, 10000};

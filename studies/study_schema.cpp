@@ -63,8 +63,8 @@ const Schema& study_schema() {
                          "these at r >= 0.9994, docs/ep.md)"));
     s.add(number_setting("ep.rest_dt_ms", 0.5, "ms", 0, 10,
                          "monodomain step while the tissue rests (no node's potential changing "
-                         "faster than ep.rest_rate_mV_per_ms, no stimulus within the step); at "
-                         "most ep.dt_ms: always ep.dt_ms"));
+                         "faster than ep.rest_rate_mV_per_ms or above ep.activation_threshold_mV, "
+                         "no stimulus within the step); at most ep.dt_ms: always ep.dt_ms"));
     s.add(number_setting("ep.rest_rate_mV_per_ms", 0.05, "mV/ms", 0, 10,
                          "fastest potential change over a step that counts as rest (the coarse "
                          "beat's nodes settle below 0.03 mV/ms 40 ms after repolarising)"));

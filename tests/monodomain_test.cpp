@@ -167,7 +167,10 @@ TEST(Monodomain, RestStepsBetweenBeatsKeepTheNextBeat) {
       while (solver.time_ms() < t - 1e-9) {
         const double before = solver.time_ms();
         solver.step(t);
-        ++steps, rest_steps += solver.time_ms() - before > 0.1;
+        const bool rested = solver.time_ms() - before > 0.1;
+        ++steps, rest_steps += rested;
+        // Never on a plateau, however flat: rest is with every node below the threshold.
+        if (rested) EXPECT_LT(solver.potential_mV().maxCoeff(), 0.0);
         // The second stimulus (505-507 ms) is met in 0.05 ms steps.
         if (solver.time_ms() > 505 + 1e-9 && before < 507 - 1e-9)
           EXPECT_NEAR(solver.time_ms() - before, 0.05, 1e-9);
