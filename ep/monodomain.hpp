@@ -66,8 +66,6 @@ public:
   // Advance by dt, or at rest by the rest step where that ends by `limit_ms`.
   void step(double limit_ms = std::numeric_limits<double>::infinity());
   void advance_to(double t_ms);
-  // Whether the last step found the tissue at rest (the next may be a rest step).
-  bool resting() const { return resting_; }
 
   double time_ms() const { return t_ms_; }
   // What evolves (time, Vm, every cell's state, activation and APD bookkeeping) as arrays named
@@ -116,7 +114,7 @@ private:
   std::unique_ptr<LinearSolver> solver_;
   SparseMatrix rest_A_, rest_B_; // the same for the rest step
   std::unique_ptr<LinearSolver> rest_solver_;
-  bool resting_ = false;
+  bool resting_ = false; // the last step found the tissue at rest: the next may be a rest step
   Eigen::VectorXd rhs_, v_next_, v_old_, activation_, repolarisation_, peak_, rest_;
   std::vector<std::pair<Stimulus, std::vector<int>>> stimuli_;
   double t_ms_ = 0, diffusion_s_ = 0, ionic_s_ = 0;
