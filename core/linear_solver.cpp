@@ -123,9 +123,13 @@ class KeptCholmodSolver final : public LinearSolver {
 public:
   explicit KeptCholmodSolver(const LinearSolverOptions& o)
       : options_(o), factor_(make_linear_solver({"cholmod"})) {}
+  // A new pattern with a factor at hand: the analysis waits for the next refactorization, and
+  // until then the old factor preconditions CG on the new matrices too.
   void analyze(const SparseMatrix& A) override {
-    factor_->analyze(A);
-    factorized_ = false;
+    if (factorized_)
+      analysis_due_ = true;
+    else
+      factor_->analyze(A);
   }
   void factorize(const SparseMatrix& A) override {
     A_ = A;
@@ -144,6 +148,7 @@ public:
 
 private:
   void refactorize() {
+    if (analysis_due_) factor_->analyze(A_), analysis_due_ = false;
     factor_->factorize(A_);
     factorized_ = true, kept_ = false;
   }
@@ -173,7 +178,7 @@ private:
   LinearSolverOptions options_;
   std::unique_ptr<LinearSolver> factor_;
   SparseMatrix A_;
-  bool factorized_ = false, kept_ = false;
+  bool factorized_ = false, kept_ = false, analysis_due_ = false;
   int last_iterations_ = 1;
 };
 

@@ -37,6 +37,10 @@ std::map<int, double> volume_per_label(const TetMesh& mesh) {
 CellQuality cell_quality(const TetMesh& mesh, int cell) {
   Eigen::Vector3d p[4];
   for (int k = 0; k < 4; ++k) p[k] = mesh.points.col(mesh.cells(k, cell));
+  return tet_quality(p);
+}
+
+CellQuality tet_quality(const Eigen::Vector3d (&p)[4]) {
   // Outward (for positive orientation) normals of the faces opposite each vertex.
   static constexpr int face[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
   Eigen::Vector3d n[4];

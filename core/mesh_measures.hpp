@@ -17,6 +17,7 @@ struct CellQuality {
   double radius_ratio;     // 3 * inradius / circumradius: 1 regular, 0 degenerate
 };
 CellQuality cell_quality(const TetMesh& mesh, int cell);
+CellQuality tet_quality(const Eigen::Vector3d (&p)[4]); // the same for four points
 
 // Mean length of the cells' six vertex-to-vertex edges (mm), each cell counting its own.
 double mean_edge_mm(const TetMesh& mesh);

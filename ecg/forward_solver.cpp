@@ -52,12 +52,17 @@ ForwardSolver::ForwardSolver(const TetMesh& mesh, const CellTensor& sigma,
 }
 
 void ForwardSolver::update(const TetMesh& mesh, const CellTensor& sigma,
-                           const SparsityPattern& pattern) {
-  if (mesh.num_points() != mesh_->num_points() || mesh.num_cells() != mesh_->num_cells())
-    throw Error("forward: an update needs the conductor's cells (" +
-                std::to_string(mesh_->num_cells()) + "), got " + std::to_string(mesh.num_cells()));
+                           const SparsityPattern& pattern, bool cells_changed) {
+  if (mesh.num_points() != mesh_->num_points() ||
+      (!cells_changed && mesh.num_cells() != mesh_->num_cells()))
+    throw Error("forward: an update needs the conductor's nodes and cells (" +
+                std::to_string(mesh_->num_points()) + ", " + std::to_string(mesh_->num_cells()) +
+                "), got " + std::to_string(mesh.num_points()) + ", " +
+                std::to_string(mesh.num_cells()));
   mesh_ = &mesh;
-  solver_->factorize(grounded_conductance(sigma, pattern));
+  const SparseMatrix K = grounded_conductance(sigma, pattern);
+  if (cells_changed) solver_->analyze(K);
+  solver_->factorize(K);
 }
 
 SparseMatrix ForwardSolver::grounded_conductance(const CellTensor& sigma,

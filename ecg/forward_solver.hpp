@@ -39,9 +39,11 @@ public:
   // A conductor with the same cells (the constructor's `pattern`) at new node positions or with
   // new conductivities: assembled anew and factorized (or solved on the kept factor), the
   // symbolic analysis and the outer surface's weights kept (the torso does not move).
-  // `conductor` must outlive this object.
+  // `cells_changed`: the same nodes with other cells (a layer mended by flips) and `pattern`
+  // theirs; the kept factor still preconditions, and a new analysis comes with the next
+  // factorization. `conductor` must outlive this object.
   void update(const TetMesh& conductor, const CellTensor& sigma_S_per_m,
-              const SparsityPattern& pattern);
+              const SparsityPattern& pattern, bool cells_changed = false);
 
   // Potential (mV) at every node for current dipoles at x (mm) with moments p (A m).
   Eigen::VectorXd dipoles_mV(const std::vector<Eigen::Vector3d>& x_mm,

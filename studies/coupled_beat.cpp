@@ -153,6 +153,8 @@ public:
                      {"untangle_max_change_mm", untangle_change_mm_},
                      {"untangle_flat_cells_max", flat_cells_},
                      {"layer_kept_frames", kept_frames_},
+                     {"layer_flipped_frames", flipped_frames_},
+                     {"layer_flips", flips_},
                      {"forward_solve_iterations_mean", solve_iterations_ / frames},
                      {"forward_solve_iterations_max", solve_iterations_max_},
                      {"unfolded_frames", unfolded_frames_},
@@ -169,6 +171,8 @@ private:
     const MovingTorsoForward::Cost& c = forward_.last_cost();
     move_s_ += c.move_s, remesh_s_ += c.remesh_s, setup_s_ += c.setup_s;
     kept_frames_ += c.layer_kept;
+    flipped_frames_ += c.layer_kept && c.layer.flips > 0;
+    flips_ += c.layer_kept ? c.layer.flips : 0;
     untangled_nodes_ = std::max(untangled_nodes_, c.untangle.nodes_changed);
     untangle_change_mm_ = std::max(untangle_change_mm_, c.untangle.max_change_mm);
     flat_cells_ = std::max(flat_cells_, c.untangle.flat_cells_left);
@@ -203,11 +207,12 @@ private:
   Eigen::MatrixXd frames_;
   std::filesystem::path partial_leads_;
   double move_s_ = 0, remesh_s_ = 0, setup_s_ = 0, solve_s_ = 0;
-  int untangled_nodes_ = 0;       // most nodes repaired in one frame
-  double untangle_change_mm_ = 0; // largest displacement replaced
-  int flat_cells_ = 0;            // most cells left flat (below 2% of their volume) in a frame
-  int computed_frames_ = 0;       // solved by this run (a restart resumes earlier ones)
-  int kept_frames_ = 0;           // frames on the last layer carried along, not remeshed
+  int untangled_nodes_ = 0;            // most nodes repaired in one frame
+  double untangle_change_mm_ = 0;      // largest displacement replaced
+  int flat_cells_ = 0;                 // most cells left flat (below 2% of their volume) in a frame
+  int computed_frames_ = 0;            // solved by this run (a restart resumes earlier ones)
+  int kept_frames_ = 0;                // frames on the last layer carried along, not remeshed
+  int flipped_frames_ = 0, flips_ = 0; // of those, mended by flips; the flips
   int solve_iterations_ = 0, solve_iterations_max_ = 0; // CG on a kept factor (1: direct)
   int unfolded_frames_ = 0;     // frames whose heart surface folded across the layer
   int unfold_nodes_ = 0;        // most nodes smoothed in one frame

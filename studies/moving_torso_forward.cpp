@@ -14,6 +14,7 @@ namespace {
 torso::LayerRemeshOptions layer_options(const Config& cfg) {
   torso::LayerRemeshOptions o;
   o.min_dihedral_deg = cfg.get_double("forward.layer_min_dihedral_deg");
+  o.max_flips = cfg.get_int("forward.layer_max_flips");
   return o;
 }
 
@@ -173,13 +174,21 @@ void MovingTorsoForward::move(const Eigen::Matrix3Xd& u, const FieldMap* fibre_f
     }
   start = std::chrono::steady_clock::now();
   if (cost_.layer_kept)
-    forward_->update(*next);
+    forward_->update(*next, cost_.layer.flips > 0);
   else
-    forward_ = std::make_unique<TorsoForward>(model_, *next, ep_to_conductor_, config_, ventricles_,
-                                              atria_, &body_);
+    forward_ = new_forward(*next);
   conductor_ = std::move(next);
   remeshed_ = true;
   cost_.setup_s = seconds_since(start);
+}
+
+std::unique_ptr<TorsoForward> MovingTorsoForward::new_forward(const TetMesh& conductor) const {
+  return std::make_unique<TorsoForward>(model_, conductor, ep_to_conductor_, config_, ventricles_,
+                                        atria_, &body_);
+}
+
+void MovingTorsoForward::factorize_if_carried() {
+  if (remeshed_ && cost_.layer_kept) forward_ = new_forward(*conductor_);
 }
 
 } // namespace beatfield

@@ -53,6 +53,9 @@ public:
             const std::vector<char>* given = nullptr);
   // The conductor's heart moved with the solid (myocardium and the solid's passive tissue).
   void move(const ConductorMotion& m) { move(m.displacement_mm, &m.fibre_frame, &m.from_solid); }
+  // For many solves on the last move's geometry (a static variant): a new factorization if that
+  // move carried the layer (its solves would be CG on an earlier frame's factor).
+  void factorize_if_carried();
   // Vm (mV) on the EP nodes, on the conductor of the last move (the model's before any).
   TorsoForward::Frame solve(const Eigen::VectorXd& vm_ep_mV) const {
     return forward_->solve(vm_ep_mV);
@@ -69,6 +72,7 @@ public:
 
 private:
   void facing_sac(double clearance_mm); // sets sac_, facing_sac_ and held_gap_mm_
+  std::unique_ptr<TorsoForward> new_forward(const TetMesh& conductor) const; // factorized afresh
   const data::HeartModel& model_;
   Config config_;
   BidomainConductivity ventricles_;

@@ -79,6 +79,7 @@ std::vector<VariantFrame> variant_frames(const VolumeCurve& c, const std::vector
 StaticVariant evaluate_static_variant(MovingTorsoForward& forward, const ConductorMotion& motion,
                                       const io::XdmfReader& vm_frames, const VariantFrame& frame) {
   forward.move(motion);
+  forward.factorize_if_carried(); // one factorization for all of the variant's solves
   StaticVariant s;
   s.frame = frame;
   const std::vector<double>& t = vm_frames.times();

@@ -355,6 +355,11 @@ const Schema& study_schema() {
                          "moving heart: a remeshed or carried pericardial layer with a smaller "
                          "dihedral angle is rejected (the surfaces are kept, so their triangles "
                          "bound it); a carried one is then remeshed"));
+    s.add(integer_setting("forward.layer_max_flips", 1000, 0, 1000000,
+                          "moving heart: a carried pericardial layer's inverted or flat tets are "
+                          "first mended by up to this many flips of its interior faces and edges "
+                          "(where the heart slides along the wall), its surfaces kept; a remesh "
+                          "follows only if some are left (0: no flips)"));
     s.add(integer_setting("forward.kept_factor_iterations", 20, 0, 10000,
                           "moving heart: a frame whose layer was carried along keeps the last "
                           "factorization as the preconditioner of CG on its conductor, until a "

@@ -101,11 +101,12 @@ TorsoForward::TorsoForward(const data::HeartModel& model, const TetMesh& m,
   setup_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-void TorsoForward::update(const TetMesh& m) {
+void TorsoForward::update(const TetMesh& m, bool cells_changed) {
   const auto start = std::chrono::steady_clock::now();
   const CellConductivities sigma = conductivities(m);
+  if (cells_changed) pattern_ = SparsityPattern(m.cells, m.num_points());
   solver_->update(
-      m, [&sigma](int c) { return sigma.bulk[c]; }, pattern_);
+      m, [&sigma](int c) { return sigma.bulk[c]; }, pattern_, cells_changed);
   source_ = std::make_unique<ecg::VmSource>(
       m, [&sigma](int c) { return sigma.intra[c]; }, pattern_);
   conductor_ = &m;

@@ -60,9 +60,10 @@ public:
   };
   // The conductor's cells moved (the layer carried along, not remeshed): the same sparsity, so
   // only assembly and the numeric factorization are redone, or none while the last factorization
-  // preconditions CG in few iterations (`forward.kept_factor_iterations`). `conductor` must
-  // outlive this object.
-  void update(const TetMesh& conductor);
+  // preconditions CG in few iterations (`forward.kept_factor_iterations`). `cells_changed`: the
+  // carried layer was mended by flips, so the pattern is rebuilt (the kept factor still serves).
+  // `conductor` must outlive this object.
+  void update(const TetMesh& conductor, bool cells_changed = false);
   // Vm (mV) on the EP mesh's nodes.
   Frame solve(const Eigen::VectorXd& vm_ep_mV) const;
   const SurfaceMesh& body_surface() const { return body_.surface; }

@@ -108,6 +108,16 @@ TEST(LinearSolvers, ConjugateGradientWarmStartFromTheSolutionNeedsNoIterations) 
   EXPECT_LE(cg->last_iterations(), 1);
 }
 
+namespace {
+// The kept-factor solver of the two tests below: a budget of 8 CG iterations, 40 at most.
+std::unique_ptr<LinearSolver> kept_cholmod() {
+  LinearSolverOptions o;
+  o.kind = "cholmod-kept", o.relative_tolerance = 1e-10, o.kept_factor_iterations = 8,
+  o.max_iterations = 40;
+  return make_linear_solver(o);
+}
+} // namespace
+
 // A kept factorization preconditions CG on a nearby matrix: the direct solution of the new
 // matrix within the energy-norm tolerance, in a few iterations; once a solve takes more than the
 // budget (a matrix far from the factorized one) the next factorize() refactorizes.
@@ -126,10 +136,7 @@ TEST(LinearSolvers, KeptCholmodFactorPreconditionsNearbyMatricesAndRefreshesWhen
     assemble_mass(m, p, M);
     return SparseMatrix(M + 0.05 * K);
   };
-  LinearSolverOptions o;
-  o.kind = "cholmod-kept", o.relative_tolerance = 1e-10, o.kept_factor_iterations = 8,
-  o.max_iterations = 40;
-  auto kept = make_linear_solver(o), direct = make_linear_solver({"cholmod"});
+  auto kept = kept_cholmod(), direct = make_linear_solver({"cholmod"});
   const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(m.num_points(), -1, 2);
   Eigen::VectorXd x, reference;
   kept->compute(system(0));
@@ -154,6 +161,55 @@ TEST(LinearSolvers, KeptCholmodFactorPreconditionsNearbyMatricesAndRefreshesWhen
   kept->factorize(far);
   kept->solve(b, x);
   EXPECT_EQ(kept->last_iterations(), 1);
+  EXPECT_LT((x - reference).norm() / reference.norm(), 1e-12);
+}
+
+// A new pattern (a conductor whose layer was mended by flips): the kept factor still
+// preconditions CG on it, and the refactorization that follows analyses the new pattern first
+// (factorizing on the old analysis would drop the new entries).
+TEST(LinearSolvers, KeptCholmodFactorServesANewPatternUntilItsOwnAnalysis) {
+  const TetMesh m = test::perturbed_box(6, 0.2, 25);
+  SparsityPattern p(m.cells, m.num_points());
+  SparseMatrix K = p.zero_matrix(), M = p.zero_matrix();
+  assemble_stiffness(
+      m, p, [](int) -> Eigen::Matrix3d { return Eigen::Matrix3d::Identity(); }, K);
+  assemble_mass(m, p, M);
+  // M + s K plus couplings between the first and last nodes, outside the mesh's pattern:
+  // w (e_i - e_j)^2.
+  auto system = [&](double s, double w) {
+    std::vector<Eigen::Triplet<double>> t;
+    const int i = 0, j = m.num_points() - 1;
+    t.emplace_back(i, i, w), t.emplace_back(j, j, w), t.emplace_back(i, j, -w),
+        t.emplace_back(j, i, -w);
+    SparseMatrix E(M.rows(), M.cols());
+    E.setFromTriplets(t.begin(), t.end());
+    return SparseMatrix(M + s * K + E);
+  };
+  const SparseMatrix A = M + 0.05 * K;
+  auto kept = kept_cholmod(), direct = make_linear_solver({"cholmod"});
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(m.num_points(), -1, 2);
+  Eigen::VectorXd x, reference;
+  kept->compute(A);
+  kept->solve(b, x);
+  const SparseMatrix near = system(0.05, 1e-3);
+  ASSERT_GT(near.nonZeros(), A.nonZeros());
+  kept->analyze(near);
+  kept->factorize(near);
+  kept->solve(b, x);
+  direct->compute(near);
+  direct->solve(b, reference);
+  EXPECT_GT(kept->last_iterations(), 1);
+  EXPECT_LT((x - reference).norm() / reference.norm(), 1e-9);
+  // Far off: over the budget, then refactorized on the new analysis.
+  const SparseMatrix far = system(5, 1);
+  kept->factorize(far);
+  kept->solve(b, x);
+  EXPECT_GT(kept->last_iterations(), 8);
+  kept->factorize(far);
+  kept->solve(b, x);
+  EXPECT_EQ(kept->last_iterations(), 1);
+  direct->compute(far);
+  direct->solve(b, reference);
   EXPECT_LT((x - reference).norm() / reference.norm(), 1e-12);
 }
 

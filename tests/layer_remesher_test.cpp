@@ -165,3 +165,45 @@ TEST(LayerRemesher, CarriedLayerFollowsASmallMotionExactlyAndGivesWayToARemeshFo
   EXPECT_LT(report.min_dihedral_deg, 1.0);
   EXPECT_NO_THROW(remesher.remesh(far));
 }
+
+TEST(LayerRemesher, FlipsMendACarriedLayerThatTheBodyShearedAndKeepItsSurfaces) {
+  // The body turned by 50 deg about a tilted axis: the carried layer's tets between the body and
+  // the wall shear flat (smallest dihedral angle 0.008 deg without flips); flips of the layer's
+  // interior faces and edges mend it (57 when written) with both surfaces triangle for triangle.
+  const TetMesh ref = sphere_in_sphere();
+  const Eigen::Matrix3d turn =
+      Eigen::AngleAxisd(50 * std::numbers::pi / 180, Eigen::Vector3d(0.3, 0.2, 1).normalized())
+          .matrix();
+  const Eigen::Matrix3Xd x = moved(ref, turn, Eigen::Vector3d::Zero());
+  torso::LayerRemeshOptions no_flips;
+  no_flips.max_flips = 0;
+  torso::LayerRemeshReport report;
+  {
+    torso::LayerRemesher remesher(ref, 20, no_flips);
+    EXPECT_FALSE(remesher.moved(remesher.remesh(ref.points), x, &report).has_value());
+    EXPECT_LT(report.min_dihedral_deg, 0.1);
+  }
+  torso::LayerRemesher remesher(ref, 20);
+  const TetMesh first = remesher.remesh(ref.points);
+  const std::optional<TetMesh> carried = remesher.moved(first, x, &report);
+  ASSERT_TRUE(carried.has_value())
+      << report.flips << " flips, min dihedral " << report.min_dihedral_deg;
+  EXPECT_GT(report.flips, 0);
+  EXPECT_NE(carried->num_cells(), 0);
+  EXPECT_GE(report.min_dihedral_deg, torso::LayerRemeshOptions{}.min_dihedral_deg);
+  EXPECT_TRUE(mesh_quality(*carried).inverted_cells.empty());
+  // A turn keeps the body's volume: the layer's is the wall's minus the body's, exactly.
+  const double wall = enclosed_volume(icosphere(50, 3));
+  const double body = enclosed_volume(icosphere(30, 2));
+  EXPECT_NEAR(volume_per_label(*carried).at(20), wall - body, 1e-9 * wall);
+  // The same nodes, the non-layer cells as they were, both surfaces unchanged.
+  EXPECT_EQ(carried->num_points(), first.num_points());
+  const int kept_cells = static_cast<int>(remesher.kept_cells().size());
+  EXPECT_EQ(carried->cells.leftCols(kept_cells), first.cells.leftCols(kept_cells));
+  const std::vector<int>& to_ref = remesher.kept_nodes();
+  std::vector<int> to_reference(to_ref);
+  to_reference.resize(static_cast<size_t>(first.num_points()), -1);
+  ASSERT_FALSE(interface(first, 1, 20, to_reference).empty());
+  EXPECT_EQ(interface(*carried, 1, 20, to_reference), interface(first, 1, 20, to_reference));
+  EXPECT_EQ(interface(*carried, 20, 21, to_reference), interface(first, 20, 21, to_reference));
+}

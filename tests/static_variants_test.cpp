@@ -119,8 +119,10 @@ TEST(StaticVariants, EachVariantReproducesTheDynamicLeadsAtItsOwnFrame) {
       const double diff = (s.leads.mV.row(k) - dynamic.row(k)).cwiseAbs().maxCoeff();
       std::printf("static at %d ms, Vm of %d ms: leads differ by %.2e of the largest\n", 5 * f,
                   5 * k, diff / scale);
-      // Same geometry, same Vm, same solver: equal to the factorization's round-off.
-      if (k == f) EXPECT_LT(diff, 1e-9 * scale);
+      // Same geometry, same Vm: equal but for the dynamic frames' CG on a kept factor (to 1e-9
+      // of the potential's energy norm; the variant factorizes its own) and for the few tets of
+      // the layer that flips mended on the way there and back (2 here; 5e-9 when written).
+      if (k == f) EXPECT_LT(diff, 1e-7 * scale);
       // A heart 1.5% smaller and sheared moves the electrodes' potentials by a percent or more.
       if (k != f) EXPECT_GT(diff, 1e-3 * scale);
     }
@@ -264,9 +266,11 @@ TEST(StaticVsDynamic, StudyOnASyntheticDynamicRunComparesEachWaveWithItsOwnGeome
   auto csv = [](double mv) { return 2e-9 * std::max(1.0, std::abs(mv)); };
   // The run moves its heart with harmonic extensions factorized at earlier frames, the variant
   // with its own; the extension passes that hold the fat off the sac make the moved geometry
-  // depend on their round-off (both solved directly): 1e-8 of the value besides (measured:
-  // 2.1e-9 in V4; 2e-9 was met before the sac holding).
-  auto cg = [&csv](double mv) { return csv(mv) + 1e-8 * std::abs(mv); };
+  // depend on their round-off (both solved directly), the run's frames on a carried layer are
+  // solved by CG on a kept factor (to 1e-9 of the energy norm; the variant factorizes its own),
+  // and a layer carried there and back may differ by the few tets that flips mended: 1e-7 of the
+  // value besides (measured: 1.2e-8 in V3 with the flips, 2.1e-9 in V4 before them).
+  auto cg = [&csv](double mv) { return csv(mv) + 1e-7 * std::abs(mv); };
   double t_change = 0;
   for (const std::string& lead : ecg::kTwelveLeads) {
     for (const char* w : {"p", "qrs", "t"})

@@ -1,5 +1,7 @@
 #include "torso/layer_remesher.hpp"
 
+#include "torso/layer_flips.hpp"
+
 #include "core/error.hpp"
 #include "core/mesh_measures.hpp"
 #include "core/stopwatch.hpp"
@@ -275,20 +277,43 @@ std::optional<TetMesh> LayerRemesher::moved(const TetMesh& remeshed, const Eigen
   m.points.rightCols(interior) += d.rightCols(interior);
 
   LayerRemeshReport r;
-  r.cells = m.num_cells() - kept_cells;
   r.steiner_points = interior;
-  r.min_dihedral_deg = 180;
-  bool valid = true;
-  for (int c = kept_cells; c < m.num_cells(); ++c) {
-    const double v = cell_volume(m, c);
-    valid &= v > 0;
-    r.volume_mm3 += v;
-    r.min_dihedral_deg = std::min(r.min_dihedral_deg, cell_quality(m, c).min_dihedral_deg);
-  }
   r.enclosed_mm3 = enclosed_volume(surface);
+  auto layer_valid = [&] {
+    r.cells = m.num_cells() - kept_cells;
+    r.volume_mm3 = 0, r.min_dihedral_deg = 180;
+    bool valid = true;
+    for (int c = kept_cells; c < m.num_cells(); ++c) {
+      const double v = cell_volume(m, c);
+      valid &= v > 0;
+      r.volume_mm3 += v;
+      r.min_dihedral_deg = std::min(r.min_dihedral_deg, cell_quality(m, c).min_dihedral_deg);
+    }
+    return valid && r.min_dihedral_deg >= options_.min_dihedral_deg;
+  };
+  bool valid = layer_valid();
+  if (!valid && options_.max_flips > 0) {
+    std::vector<Tet> layer(static_cast<size_t>(r.cells));
+    for (int c = kept_cells; c < m.num_cells(); ++c)
+      for (int k = 0; k < 4; ++k) layer[static_cast<size_t>(c - kept_cells)][k] = m.cells(k, c);
+    r.flips = repair_by_flips(m.points, layer, options_.min_dihedral_deg, options_.max_flips).flips;
+    if (r.flips > 0) {
+      const int cells = kept_cells + static_cast<int>(layer.size());
+      m.cells.conservativeResize(4, cells);
+      for (size_t t = 0; t < layer.size(); ++t)
+        for (int k = 0; k < 4; ++k) m.cells(k, kept_cells + static_cast<int>(t)) = layer[t][k];
+      m.labels.resize(static_cast<size_t>(kept_cells));
+      m.labels.resize(static_cast<size_t>(cells), layer_label_);
+      for (auto& [name, field] : m.cell_data) {
+        field.conservativeResize(Eigen::NoChange, cells);
+        field.rightCols(cells - kept_cells).setZero(); // as for a remesh's new cells
+      }
+      valid = layer_valid();
+    }
+  }
   r.seconds = seconds_since(start);
   if (report) *report = r;
-  if (!valid || r.min_dihedral_deg < options_.min_dihedral_deg) return std::nullopt;
+  if (!valid) return std::nullopt;
   return m;
 }
 

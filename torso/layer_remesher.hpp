@@ -12,11 +12,14 @@ namespace beatfield::torso {
 struct LayerRemeshOptions {
   TetrahedraliseOptions tetgen{2.0, 0, true}; // surfaces are always preserved
   double min_dihedral_deg = 1.0;              // a remesh or carried layer below this is rejected
+  // A carried layer's inverted or flat tets are first mended by up to this many flips (0: none).
+  int max_flips = 1000;
 };
 
 // What one remesh made and the checks it passed.
 struct LayerRemeshReport {
   int cells = 0, steiner_points = 0; // new layer tets; new nodes inside the layer
+  int flips = 0;                     // a carried layer: flips that mended it (its cells changed)
   double volume_mm3 = 0;             // sum of the new tets
   double enclosed_mm3 = 0;           // volume bounded by the layer's boundary triangles
   double min_dihedral_deg = 0;
@@ -60,9 +63,11 @@ public:
   std::vector<int> crossing_nodes(const Eigen::Matrix3Xd& points_mm) const;
   // A mesh made by remesh() carried to new positions without TetGen: the kept nodes at
   // `points_mm`, the layer's interior nodes by the discrete harmonic extension (over the layer's
-  // edges) of the boundary's motion since `remeshed`, the layer's cells unchanged. Empty when a
-  // layer tet inverts or its minimum dihedral angle falls below the options' bound (a remesh is
-  // due); the report holds what was found either way. The caller checks for crossings first.
+  // edges) of the boundary's motion since `remeshed`, the layer's cells unchanged unless a tet
+  // inverted or fell below the options' dihedral bound: then flips of the layer's interior faces
+  // and edges mend it where they can (report.flips; the layer's boundary stays). Empty when a
+  // layer tet is still inverted or flat (a remesh is due); the report holds what was found either
+  // way. The caller checks for crossings first.
   std::optional<TetMesh> moved(const TetMesh& remeshed, const Eigen::Matrix3Xd& points_mm,
                                LayerRemeshReport* report = nullptr) const;
 
