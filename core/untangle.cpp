@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <map>
 #include <set>
+#include <string>
+#include <utility>
 
 namespace beatfield {
 namespace {
@@ -77,11 +79,12 @@ private:
   std::vector<int> start_, cells_of_;
 };
 
-} // namespace
-
-UntangleReport untangle_displacement(const TetMesh& mesh, const std::vector<int>& checked,
-                                     const std::vector<char>& movable, Eigen::Matrix3Xd& u,
-                                     double min_volume_ratio, int max_sweeps) {
+// untangle_displacement's sweeps; the checked cells (indices into `checked`) left inverted go
+// to `inverted` with their volume over the reference.
+UntangleReport untangle_sweeps(const TetMesh& mesh, const std::vector<int>& checked,
+                               const std::vector<char>& movable, Eigen::Matrix3Xd& u,
+                               double min_volume_ratio, int max_sweeps,
+                               std::vector<std::pair<int, double>>& inverted) {
   UntangleReport rep;
   const int n = static_cast<int>(checked.size());
   std::vector<double> reference(n);
@@ -153,16 +156,59 @@ UntangleReport untangle_displacement(const TetMesh& mesh, const std::vector<int>
   rep.nodes_changed = static_cast<int>(changed_ever.size());
   for (int k : bad) {
     const double v = straight_volume(x, mesh.cells, checked[k]);
-    if (v > 0) { // flat but oriented: a valid, if ill-shaped, cell
-      ++rep.flat_cells_left;
-      continue;
-    }
-    throw Error("untangling: cell " + std::to_string(checked[k]) + " (label " +
-                std::to_string(mesh.labels[checked[k]]) + ") keeps " +
-                std::to_string(100 * v / reference[k]) + "% of its volume after " +
-                std::to_string(rep.sweeps) + " sweeps of locally affine smoothing");
+    if (v > 0)
+      ++rep.flat_cells_left; // flat but oriented: a valid, if ill-shaped, cell
+    else
+      inverted.emplace_back(k, v / reference[k]);
   }
   return rep;
+}
+
+Error inverted_error(const TetMesh& mesh, const std::vector<int>& checked,
+                     const std::pair<int, double>& cell, const std::string& after) {
+  const int c = checked[static_cast<size_t>(cell.first)];
+  return Error("untangling: cell " + std::to_string(c) + " (label " +
+               std::to_string(mesh.labels[c]) + ") keeps " + std::to_string(100 * cell.second) +
+               "% of its volume after " + after);
+}
+
+} // namespace
+
+UntangleReport untangle_displacement(const TetMesh& mesh, const std::vector<int>& checked,
+                                     const std::vector<char>& movable, Eigen::Matrix3Xd& u,
+                                     double min_volume_ratio, int max_sweeps) {
+  std::vector<std::pair<int, double>> inverted;
+  const UntangleReport rep =
+      untangle_sweeps(mesh, checked, movable, u, min_volume_ratio, max_sweeps, inverted);
+  if (!inverted.empty())
+    throw inverted_error(mesh, checked, inverted.front(),
+                         std::to_string(rep.sweeps) + " sweeps of locally affine smoothing");
+  return rep;
+}
+
+UntangleReport untangle_or_smooth(const TetMesh& mesh, const std::vector<int>& checked,
+                                  const std::vector<char>& movable, Eigen::Matrix3Xd& u,
+                                  int smoothings, int max_sweeps) {
+  UntangleReport rep;
+  for (;; ++rep.smoothings) {
+    std::vector<std::pair<int, double>> inverted;
+    const UntangleReport t = untangle_sweeps(mesh, checked, movable, u, 0.02, max_sweeps, inverted);
+    rep.sweeps += t.sweeps;
+    rep.max_change_mm = std::max(rep.max_change_mm, t.max_change_mm);
+    rep.nodes_changed = std::max(rep.nodes_changed, t.nodes_changed);
+    rep.flat_cells_left = t.flat_cells_left;
+    if (inverted.empty()) return rep;
+    if (rep.smoothings == smoothings)
+      throw inverted_error(mesh, checked, inverted.front(),
+                           std::to_string(smoothings) + " smoothings of its neighbourhood");
+    std::vector<int> seeds;
+    for (const auto& cell : inverted)
+      for (int v = 0; v < 4; ++v) seeds.push_back(mesh.cells(v, checked[size_t(cell.first)]));
+    const UntangleReport s =
+        smooth_displacement(mesh, checked, movable, seeds, 2 << rep.smoothings, u);
+    rep.max_change_mm = std::max(rep.max_change_mm, s.max_change_mm);
+    rep.nodes_changed = std::max(rep.nodes_changed, s.nodes_changed);
+  }
 }
 
 UntangleReport smooth_displacement(const TetMesh& mesh, const std::vector<int>& cells,

@@ -11,6 +11,7 @@ struct UntangleReport {
   int nodes_changed = 0;    // distinct nodes whose displacement was replaced
   double max_change_mm = 0; // largest replacement
   int flat_cells_left = 0;  // still below the volume ratio after the sweeps, but not inverted
+  int smoothings = 0;       // untangle_or_smooth: neighbourhoods smoothed (0: sweeps sufficed)
 };
 
 // A displacement interpolated from another mesh (coarser, or meeting this one only near its
@@ -26,6 +27,15 @@ struct UntangleReport {
 UntangleReport untangle_displacement(const TetMesh& mesh, const std::vector<int>& checked_cells,
                                      const std::vector<char>& movable, Eigen::Matrix3Xd& u_mm,
                                      double min_volume_ratio = 0.02, int max_sweeps = 30);
+
+// untangle_displacement (its default volume ratio), and where a cell stays inverted after
+// `max_sweeps`, its neighbourhood smoothed (smooth_displacement over 2, 4, 8, ... node rings
+// about the inverted cells' corners) and untangled again, up to `smoothings` times: the sweeps'
+// single-node fits can chase each other around a crumpled patch of the motion. Error naming the
+// cell when one stays inverted after the last.
+UntangleReport untangle_or_smooth(const TetMesh& mesh, const std::vector<int>& checked_cells,
+                                  const std::vector<char>& movable, Eigen::Matrix3Xd& u_mm,
+                                  int smoothings = 3, int max_sweeps = 30);
 
 // The displacement of the movable nodes within `rings` node rings (through `cells`) of `seeds`
 // replaced, in `sweeps` Gauss-Seidel passes, by the value at each node of the least-squares

@@ -140,6 +140,7 @@ public:
                       "beatfield beat: 12-lead ECG (" + model_.name + ", contracting heart)");
     write_bspm_figures(cfg, forward_.body_surface(), frames_, 1000.0 / leads_.fs_hz, leads_.t0_ms,
                        model_, run);
+    run.set_info("conductor_held_frames", held_frames_);
     run.add_stage_time("conductor_move", move_s_);
     run.add_stage_time("layer_remesh", remesh_s_);
     run.add_stage_time("forward_setup", setup_s_);
@@ -158,6 +159,8 @@ public:
                      {"forward_solve_iterations_mean", solve_iterations_ / frames},
                      {"forward_solve_iterations_max", solve_iterations_max_},
                      {"unfolded_frames", unfolded_frames_},
+                     {"conductor_held_frames", held_frames_.size()},
+                     {"untangle_smoothed_frames", smoothed_frames_},
                      {"sac_held_nodes_max", sac_held_nodes_},
                      {"unfold_nodes_max", unfold_nodes_},
                      {"unfold_max_change_mm", unfold_change_mm_},
@@ -167,7 +170,11 @@ public:
 private:
   // One frame, on whichever thread.
   void record(double t_ms, const Eigen::Matrix3Xd& u, const Eigen::VectorXd& vm) {
-    forward_.move(motion_.motion(u));
+    if (!forward_.move_or_hold(motion_.motion(u))) {
+      held_frames_.push_back({{"t_ms", t_ms}, {"because", forward_.held_because()}});
+      std::fprintf(stderr, "warning: frame at %.1f ms solved on the last frame's conductor: %s\n",
+                   t_ms, forward_.held_because().c_str());
+    }
     const MovingTorsoForward::Cost& c = forward_.last_cost();
     move_s_ += c.move_s, remesh_s_ += c.remesh_s, setup_s_ += c.setup_s;
     kept_frames_ += c.layer_kept;
@@ -176,6 +183,7 @@ private:
     untangled_nodes_ = std::max(untangled_nodes_, c.untangle.nodes_changed);
     untangle_change_mm_ = std::max(untangle_change_mm_, c.untangle.max_change_mm);
     flat_cells_ = std::max(flat_cells_, c.untangle.flat_cells_left);
+    smoothed_frames_ += c.untangle.smoothings > 0;
     sac_held_nodes_ = std::max(sac_held_nodes_, c.sac_held_nodes);
     unfolded_frames_ += c.unfold.attempts > 0;
     unfold_nodes_ = std::max(unfold_nodes_, c.unfold.nodes_changed);
@@ -218,7 +226,9 @@ private:
   int unfold_nodes_ = 0;        // most nodes smoothed in one frame
   double unfold_change_mm_ = 0; // largest displacement change by the unfolding
   int sac_held_nodes_ = 0;      // most passive surface nodes held off the sac in a frame
-  std::future<void> pending_;   // the frame under way
+  int smoothed_frames_ = 0;     // frames whose untangling smoothed a neighbourhood
+  nlohmann::json held_frames_ = nlohmann::json::array(); // on the last conductor: time, reason
+  std::future<void> pending_;                            // the frame under way
 };
 
 // The 0D state the beat starts from: the elastance loop's periodic state where its atria start

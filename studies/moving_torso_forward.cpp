@@ -26,7 +26,8 @@ MovingTorsoForward::MovingTorsoForward(const data::HeartModel& model, const Conf
     : model_(model), config_(config), ventricles_(ventricles), atria_(atria),
       remesher_(model.conductor, data::kPericardialLayer, layer_options(config)),
       keep_layer_(config.get_string("forward.layer_update") == "keep"),
-      conductor_(std::make_unique<TetMesh>(model.conductor)) {
+      conductor_(std::make_unique<TetMesh>(model.conductor)),
+      max_held_frames_(config.get_int("forward.max_held_frames")) {
   const TetMesh& m = model.conductor;
   for (int i : model.ep_to_conductor) {
     if (remesher_.node_index()[i] < 0)
@@ -142,7 +143,7 @@ void MovingTorsoForward::move(const Eigen::Matrix3Xd& u, const FieldMap* fibre_f
       break;
     }
   }
-  cost_.untangle = untangle_displacement(m, remesher_.kept_cells(), heart_node_, d);
+  cost_.untangle = untangle_or_smooth(m, remesher_.kept_cells(), heart_node_, d);
   cost_.move_s = seconds_since(start);
   // The new conductor and its solver are built before the current ones are replaced: on failure
   // the last stays valid.
@@ -173,13 +174,32 @@ void MovingTorsoForward::move(const Eigen::Matrix3Xd& u, const FieldMap* fibre_f
         g.col(static_cast<Eigen::Index>(i)) = f.col(remesher_.kept_nodes()[i]);
     }
   start = std::chrono::steady_clock::now();
-  if (cost_.layer_kept)
-    forward_->update(*next, cost_.layer.flips > 0);
+  if (cost_.layer_kept) try {
+      forward_->update(*next, cost_.layer.flips > 0);
+    } catch (const Error&) {
+      forward_ = new_forward(*conductor_); // the update may have stopped half-way
+      throw;
+    }
   else
     forward_ = new_forward(*next);
   conductor_ = std::move(next);
   remeshed_ = true;
   cost_.setup_s = seconds_since(start);
+}
+
+bool MovingTorsoForward::move_or_hold(const ConductorMotion& m) {
+  try {
+    move(m);
+    held_in_a_row_ = 0;
+    return true;
+  } catch (const Error& e) { // move() replaces nothing before it succeeds
+    if (++held_in_a_row_ > max_held_frames_)
+      throw Error(std::string(e.what()) + " (" + std::to_string(held_in_a_row_) +
+                  " frames in a row on the last conductor; forward.max_held_frames = " +
+                  std::to_string(max_held_frames_) + ")");
+    held_because_ = e.what();
+    return false;
+  }
 }
 
 std::unique_ptr<TorsoForward> MovingTorsoForward::new_forward(const TetMesh& conductor) const {

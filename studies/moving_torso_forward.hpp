@@ -53,6 +53,11 @@ public:
             const std::vector<char>* given = nullptr);
   // The conductor's heart moved with the solid (myocardium and the solid's passive tissue).
   void move(const ConductorMotion& m) { move(m.displacement_mm, &m.fibre_frame, &m.from_solid); }
+  // move(m), and where the moved conductor cannot be built (the untangling or the layer fail)
+  // the last one held for this frame: false then, the reason in held_because(). Error when more
+  // than `forward.max_held_frames` frames in a row would be held (the heart would lag behind).
+  bool move_or_hold(const ConductorMotion& m);
+  const std::string& held_because() const { return held_because_; }
   // For many solves on the last move's geometry (a static variant): a new factorization if that
   // move carried the layer (its solves would be CG on an earlier frame's factor).
   void factorize_if_carried();
@@ -98,6 +103,9 @@ private:
   std::unique_ptr<TorsoForward> forward_;
   BodySurface body_; // in the remeshed conductors' numbering: the torso does not move
   Cost cost_;
+  int max_held_frames_;      // forward.max_held_frames
+  int held_in_a_row_ = 0;    // frames held since the last one moved
+  std::string held_because_; // the last held frame's failure
 };
 
 } // namespace beatfield

@@ -360,6 +360,11 @@ const Schema& study_schema() {
                           "first mended by up to this many flips of its interior faces and edges "
                           "(where the heart slides along the wall), its surfaces kept; a remesh "
                           "follows only if some are left (0: no flips)"));
+    s.add(integer_setting("forward.max_held_frames", 3, 0, 1000000,
+                          "moving heart: a frame whose conductor cannot be built (a cell the "
+                          "untangling leaves inverted, a layer that fails) is solved on the last "
+                          "frame's conductor, counted in conductor_held_frames, up to this many "
+                          "frames in a row; then the beat stops with the error (0: stop at once)"));
     s.add(integer_setting("forward.kept_factor_iterations", 20, 0, 10000,
                           "moving heart: a frame whose layer was carried along keeps the last "
                           "factorization as the preconditioner of CG on its conductor, until a "

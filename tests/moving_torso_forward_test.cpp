@@ -122,5 +122,52 @@ TEST(MovingTorsoForward, PassiveTissueSlidesOnTheSacInsteadOfCrossingIt) {
   EXPECT_LE(nearer(after, 0.5 - 1e-6), nearer(before, 0.5));
 }
 
+// A frame whose conductor cannot be built (the base descending 4 mm with nothing holding the
+// fat off the sac: through the cavity wall, as above) is solved on the last frame's conductor,
+// its leads exactly the last frame's; one frame more than forward.max_held_frames in a row stops
+// with the error, and a frame that moves again resets the count.
+TEST(MovingTorsoForward, AFrameWhoseConductorCannotBeBuiltIsSolvedOnTheLastOne) {
+  const data::HeartModel& model = test::coarse_model();
+  const TetMesh& m = model.conductor;
+  const BidomainConductivity sigma = bidomain_from_monodomain(0.5, 0.3);
+  MovingTorsoForward moving(
+      model,
+      Config::resolve(study_schema(), "",
+                      {"forward.sac_clearance_mm=0", "forward.max_held_frames=1"}),
+      sigma);
+  auto motion = [&](const Eigen::Matrix3Xd& u) {
+    ConductorMotion c{u, std::vector<char>(m.num_points(), 0), {}};
+    for (int cell = 0; cell < m.num_cells(); ++cell)
+      for (int k = 0; k < 4; ++k)
+        c.from_solid[m.cells(k, cell)] |= data::is_myocardium(m.labels[cell]);
+    for (const char* name : {"fibre", "sheet"}) c.fibre_frame[name] = m.point_data.at(name);
+    return c;
+  };
+  Eigen::Matrix3Xd shift = Eigen::Matrix3Xd::Zero(3, m.num_points()), descent = shift;
+  shift.row(0).setConstant(1.0); // mm: a valid frame
+  double base = 0;
+  for (int i : model.ep_to_conductor)
+    base = std::max(base, model.height_above_apex_mm(m.points.col(i)));
+  for (int i = 0; i < m.num_points(); ++i)
+    descent.col(i) = -4.0 *
+                     std::clamp(model.height_above_apex_mm(m.points.col(i)) / base, 0.0, 1.0) *
+                     model.long_axis;
+  Eigen::VectorXd vm(model.ep.num_points());
+  for (int i = 0; i < vm.size(); ++i)
+    vm[i] = model.ep.points(2, i) > model.apex_mm.z() + 40 ? 20 : -85;
+
+  ASSERT_TRUE(moving.move_or_hold(motion(shift)));
+  const TetMesh moved = moving.conductor();
+  const Eigen::VectorXd last = moving.solve(vm).electrodes_mV;
+  EXPECT_FALSE(moving.move_or_hold(motion(descent)));
+  std::printf("held: %s\n", moving.held_because().c_str());
+  EXPECT_FALSE(moving.held_because().empty());
+  EXPECT_EQ((moving.conductor().points - moved.points).norm(), 0.0);
+  EXPECT_EQ((moving.solve(vm).electrodes_mV - last).norm(), 0.0);
+  EXPECT_THROW(moving.move_or_hold(motion(descent)), Error);
+  ASSERT_TRUE(moving.move_or_hold(motion(shift)));
+  EXPECT_FALSE(moving.move_or_hold(motion(descent)));
+}
+
 } // namespace
 } // namespace beatfield

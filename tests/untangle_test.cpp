@@ -146,6 +146,41 @@ TEST(Untangle, AFlatCellAcrossAKinkGetsOneAffineMapForAllItsCorners) {
   EXPECT_EQ(r.nodes_changed, 4); // the cell's corners only
 }
 
+// A crumpled patch of the motion (random displacements up to the box's spacing, 0.1, within 0.35
+// of its centre; the box's surface held): where the sweeps run out (here after 2, which leave 9
+// of its 401 inverted cells; in the default preset's beat at 88 ms after 30) cells stay inverted;
+// smoothing their neighbourhood and sweeping again mends them.
+TEST(Untangle, ACrumpledPatchTheSweepsDoNotMendIsSmoothed) {
+  const TetMesh mesh = test::perturbed_box(10, 0.2, 3);
+  const Eigen::Vector3d centre(0.5, 0.5, 0.5);
+  Eigen::Matrix3Xd u = Eigen::Matrix3Xd::Zero(3, mesh.num_points());
+  std::vector<char> movable(mesh.num_points(), 0);
+  std::srand(5);
+  for (int i = 0; i < mesh.num_points(); ++i) {
+    const Eigen::Vector3d d = mesh.points.col(i) - centre;
+    if (d.norm() < 0.35) u.col(i) = 0.1 * Eigen::Vector3d::Random();
+    movable[i] = d.cwiseAbs().maxCoeff() < 0.45;
+  }
+  std::vector<int> all(static_cast<size_t>(mesh.num_cells()));
+  std::iota(all.begin(), all.end(), 0);
+  auto inverted = [&](const Eigen::Matrix3Xd& v) {
+    TetMesh moved = mesh;
+    moved.points += v;
+    return static_cast<int>(mesh_quality(moved).inverted_cells.size());
+  };
+  const int sweeps = 2;
+  Eigen::Matrix3Xd swept = u;
+  EXPECT_THROW(untangle_displacement(mesh, all, movable, swept, 0.02, sweeps), Error);
+  std::printf("patch: %d cells inverted, %d after %d sweeps\n", inverted(u), inverted(swept),
+              sweeps);
+  UntangleReport r;
+  ASSERT_NO_THROW(r = untangle_or_smooth(mesh, all, movable, u, 3, sweeps));
+  std::printf("smoothed %d times, %d nodes, largest change %.3f\n", r.smoothings, r.nodes_changed,
+              r.max_change_mm);
+  EXPECT_EQ(inverted(u), 0);
+  EXPECT_GE(r.smoothings, 1);
+}
+
 // The smoothing that unfolds a heart surface folded across the layer: an affine motion is its
 // fixed point (each fit is exact); a node pushed off it is pulled back towards the affine value
 // (the only fixed point with the affine values held outside the region), and nothing outside
