@@ -192,7 +192,8 @@ UntangleReport untangle_or_smooth(const TetMesh& mesh, const std::vector<int>& c
   UntangleReport rep;
   for (;; ++rep.smoothings) {
     std::vector<std::pair<int, double>> inverted;
-    const UntangleReport t = untangle_sweeps(mesh, checked, movable, u, 0.02, max_sweeps, inverted);
+    const UntangleReport t =
+        untangle_sweeps(mesh, checked, movable, u, kFlatVolumeRatio, max_sweeps, inverted);
     rep.sweeps += t.sweeps;
     rep.max_change_mm = std::max(rep.max_change_mm, t.max_change_mm);
     rep.nodes_changed = std::max(rep.nodes_changed, t.nodes_changed);

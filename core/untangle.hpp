@@ -14,6 +14,9 @@ struct UntangleReport {
   int smoothings = 0;       // untangle_or_smooth: neighbourhoods smoothed (0: sweeps sufficed)
 };
 
+// A cell below this fraction of its reference volume counts as flat.
+constexpr double kFlatVolumeRatio = 0.02;
+
 // A displacement interpolated from another mesh (coarser, or meeting this one only near its
 // boundary) can flip slivers of a fine P1 mesh that no smooth motion would flip. Where a checked
 // cell's moved volume falls below `min_volume_ratio` of its reference volume, the displacement of
@@ -26,9 +29,10 @@ struct UntangleReport {
 // one stays inverted.
 UntangleReport untangle_displacement(const TetMesh& mesh, const std::vector<int>& checked_cells,
                                      const std::vector<char>& movable, Eigen::Matrix3Xd& u_mm,
-                                     double min_volume_ratio = 0.02, int max_sweeps = 30);
+                                     double min_volume_ratio = kFlatVolumeRatio,
+                                     int max_sweeps = 30);
 
-// untangle_displacement (its default volume ratio), and where a cell stays inverted after
+// untangle_displacement (at kFlatVolumeRatio), and where a cell stays inverted after
 // `max_sweeps`, its neighbourhood smoothed (smooth_displacement over 2, 4, 8, ... node rings
 // about the inverted cells' corners) and untangled again, up to `smoothings` times: the sweeps'
 // single-node fits can chase each other around a crumpled patch of the motion. Error naming the
