@@ -7,6 +7,7 @@
 #include <Eigen/UmfPackSupport>
 #include <mutex>
 #include <type_traits>
+#include <vector>
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -30,6 +31,33 @@ void keep_freed_memory() {
 #endif
 }
 
+// CHOLMOD's supernodal LL' that can also analyse a pattern with a given fill-reducing ordering.
+class CholmodLlt : public Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower> {
+public:
+  // The ordering of the last analysis (fill-reducing, postordered).
+  std::vector<int> ordering() const {
+    const int* p = static_cast<const int*>(m_cholmodFactor->Perm);
+    return std::vector<int>(p, p + m_cholmodFactor->n);
+  }
+  // The symbolic analysis of A on `perm` instead of the ordering methods: for a pattern close to
+  // the analysed one the old ordering fills it about as well, and METIS is most of an analysis.
+  void analyze_with(const SparseMatrix& A, std::vector<int> perm) {
+    cholmod_common& common = cholmod(); // the wrapper's own, private in this class
+    if (m_cholmodFactor) cholmod_free_factor(&m_cholmodFactor, &common);
+    cholmod_sparse view = Eigen::viewAsCholmod(A.selfadjointView<Eigen::Lower>());
+    const auto methods = common.nmethods;
+    const auto ordering = common.method[0].ordering;
+    common.nmethods = 1, common.method[0].ordering = CHOLMOD_GIVEN;
+    m_cholmodFactor = cholmod_analyze_p(&view, perm.data(), nullptr, 0, &common);
+    common.nmethods = methods, common.method[0].ordering = ordering;
+    if (!m_cholmodFactor) throw Error("cholmod: the analysis with a given ordering failed");
+    m_isInitialized = true, m_info = Eigen::Success;
+    m_analysisIsOk = true, m_factorizationIsOk = false;
+  }
+  // Entries of the factor of the last analysis.
+  double factor_entries() { return cholmod().lnz; }
+};
+
 // Direct solver over an Eigen SuiteSparse wrapper: the symbolic analysis (ordering, supernodes)
 // is kept across numeric factorizations.
 template <class Factorization> class DirectSolver final : public LinearSolver {
@@ -51,8 +79,7 @@ public:
     // METIS as well and keeps it: on the coarse torso conductor (93k nodes) METIS alone gives the
     // same factor (23M entries, half AMD's) without the 0.3-0.5 s AMD trial, which the moving
     // heart's forward pays every frame.
-    if constexpr (std::is_same_v<Factorization,
-                                 Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower>>) {
+    if constexpr (std::is_same_v<Factorization, CholmodLlt>) {
       f_.cholmod().nmethods = 1;
       f_.cholmod().method[0].ordering = CHOLMOD_METIS;
     }
@@ -71,6 +98,7 @@ public:
   }
   void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override { x = f_.solve(b); }
   std::string name() const override { return name_; }
+  Factorization& factorization() { return f_; }
 
 private:
   SparseMatrix A_;
@@ -122,14 +150,14 @@ private:
 class KeptCholmodSolver final : public LinearSolver {
 public:
   explicit KeptCholmodSolver(const LinearSolverOptions& o)
-      : options_(o), factor_(make_linear_solver({"cholmod"})) {}
+      : options_(o), factor_("cholmod", "the matrix is not symmetric positive definite") {}
   // A new pattern with a factor at hand: the analysis waits for the next refactorization, and
   // until then the old factor preconditions CG on the new matrices too.
   void analyze(const SparseMatrix& A) override {
     if (factorized_)
       analysis_due_ = true;
     else
-      factor_->analyze(A);
+      analyze_with_metis(A);
   }
   void factorize(const SparseMatrix& A) override {
     A_ = A;
@@ -139,7 +167,7 @@ public:
   void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
     if (!kept_ || !conjugate_gradients(b, x)) {
       if (kept_) refactorize();
-      factor_->solve(b, x);
+      factor_.solve(b, x);
       last_iterations_ = 1;
     }
   }
@@ -147,16 +175,30 @@ public:
   int last_iterations() const override { return last_iterations_; }
 
 private:
+  void analyze_with_metis(const SparseMatrix& A) {
+    factor_.analyze(A);
+    ordered_entries_ = factor_.factorization().factor_entries();
+  }
+  // A pattern changed by a few cells (flips in the layer) keeps the last ordering: on the coarse
+  // conductor that saves METIS's 1 s of a 3 s refactorization. A new ordering once the fill has
+  // grown by a tenth over the one METIS gave.
   void refactorize() {
-    if (analysis_due_) factor_->analyze(A_), analysis_due_ = false;
-    factor_->factorize(A_);
+    if (analysis_due_) {
+      CholmodLlt& f = factor_.factorization();
+      if (f.rows() == A_.rows()) f.analyze_with(A_, f.ordering());
+      if (f.rows() != A_.rows() || f.factor_entries() > kFillGrowth * ordered_entries_)
+        analyze_with_metis(A_);
+      analysis_due_ = false;
+    }
+    factor_.factorize(A_);
     factorized_ = true, kept_ = false;
   }
+  static constexpr double kFillGrowth = 1.1;
   // Preconditioned CG from zero; false when it does not converge in max_iterations.
   bool conjugate_gradients(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
     x = Eigen::VectorXd::Zero(b.size());
     Eigen::VectorXd r = b, z, q;
-    factor_->solve(r, z);
+    factor_.solve(r, z);
     double rz = r.dot(z);
     const double stop = options_.relative_tolerance * options_.relative_tolerance * rz;
     Eigen::VectorXd d = z;
@@ -166,7 +208,7 @@ private:
       q.noalias() = A_ * d;
       const double alpha = rz / d.dot(q);
       x += alpha * d, r -= alpha * q;
-      factor_->solve(r, z);
+      factor_.solve(r, z);
       const double rz_next = r.dot(z);
       d = z + (rz_next / rz) * d;
       rz = rz_next;
@@ -176,8 +218,9 @@ private:
   }
 
   LinearSolverOptions options_;
-  std::unique_ptr<LinearSolver> factor_;
+  DirectSolver<CholmodLlt> factor_;
   SparseMatrix A_;
+  double ordered_entries_ = 0; // factor entries of the last METIS analysis
   bool factorized_ = false, kept_ = false, analysis_due_ = false;
   int last_iterations_ = 1;
 };
@@ -193,7 +236,7 @@ public:
 std::unique_ptr<LinearSolver> make_linear_solver(const LinearSolverOptions& o) {
   keep_freed_memory();
   if (o.kind == "cholmod")
-    return std::make_unique<DirectSolver<Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower>>>(
+    return std::make_unique<DirectSolver<CholmodLlt>>(
         "cholmod", "the matrix is not symmetric positive definite");
   if (o.kind == "cholmod-kept") return std::make_unique<KeptCholmodSolver>(o);
   if (o.kind == "ldlt") // symmetric indefinite without pivoting (quasi-definite saddle points)

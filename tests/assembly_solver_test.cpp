@@ -166,7 +166,9 @@ TEST(LinearSolvers, KeptCholmodFactorPreconditionsNearbyMatricesAndRefreshesWhen
 
 // A new pattern (a conductor whose layer was mended by flips): the kept factor still
 // preconditions CG on it, and the refactorization that follows analyses the new pattern first
-// (factorizing on the old analysis would drop the new entries).
+// (factorizing on the old analysis would drop the new entries). That analysis keeps the last
+// ordering (here its fill is 9% over METIS's, under the 10% that would order anew), so the
+// direct solve below also checks the analysis with a given ordering.
 TEST(LinearSolvers, KeptCholmodFactorServesANewPatternUntilItsOwnAnalysis) {
   const TetMesh m = test::perturbed_box(6, 0.2, 25);
   SparsityPattern p(m.cells, m.num_points());
