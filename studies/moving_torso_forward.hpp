@@ -58,6 +58,7 @@ public:
   // than `forward.max_held_frames` frames in a row would be held (the heart would lag behind).
   bool move_or_hold(const ConductorMotion& m);
   const std::string& held_because() const { return held_because_; }
+  int max_held_frames() const { return max_held_frames_; }
   // For many solves on the last move's geometry (a static variant): a new factorization if that
   // move carried the layer (its solves would be CG on an earlier frame's factor).
   void factorize_if_carried();

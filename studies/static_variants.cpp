@@ -76,9 +76,33 @@ std::vector<VariantFrame> variant_frames(const VolumeCurve& c, const std::vector
   return out;
 }
 
-StaticVariant evaluate_static_variant(MovingTorsoForward& forward, const ConductorMotion& motion,
-                                      const io::XdmfReader& vm_frames, const VariantFrame& frame) {
-  forward.move(motion);
+VariantFrame move_to_variant_frame(MovingTorsoForward& forward, const VariantFrame& wanted,
+                                   const std::vector<double>& frame_ms,
+                                   const std::function<ConductorMotion(int)>& motion_of_frame,
+                                   std::vector<std::string>& failed) {
+  const int n = static_cast<int>(frame_ms.size()), k0 = wanted.heart_frame;
+  std::vector<int> order = {k0};
+  for (int d = 1; d <= forward.max_held_frames(); ++d)
+    for (int k : {k0 - d, k0 + d})
+      if (k >= 0 && k < n) order.push_back(k);
+  for (int k : order) try {
+      forward.move(motion_of_frame(k));
+      VariantFrame f = wanted;
+      f.heart_frame = k, f.t_ms = frame_ms[static_cast<size_t>(k)];
+      return f;
+    } catch (const Error& e) {
+      failed.push_back("frame at " + std::to_string(frame_ms[static_cast<size_t>(k)]) +
+                       " ms: " + e.what());
+    }
+  std::string all;
+  for (const std::string& f : failed) all += "; " + f;
+  throw Error("static " + wanted.name + ": no conductor could be built within " +
+              std::to_string(forward.max_held_frames()) + " heart frames of " +
+              std::to_string(wanted.t_ms) + " ms (forward.max_held_frames)" + all);
+}
+
+StaticVariant evaluate_static_variant(MovingTorsoForward& forward, const io::XdmfReader& vm_frames,
+                                      const VariantFrame& frame) {
   forward.factorize_if_carried(); // one factorization for all of the variant's solves
   StaticVariant s;
   s.frame = frame;

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -35,14 +36,24 @@ std::vector<VariantFrame> variant_frames(const VolumeCurve& curve,
                                          const std::vector<double>& frame_ms,
                                          const std::array<double, 3>& given_ms);
 
+// The conductor moved to the variant's frame (one remesh). Where that frame's conductor cannot
+// be built, the nearest heart frame that can, at most forward.max_held_frames() frames away (the
+// earlier first at equal distance), as the dynamic beat holds such a frame on the last one;
+// `failed` gets each frame that could not be built, with its reason. Error naming every frame
+// tried when none can.
+VariantFrame move_to_variant_frame(MovingTorsoForward& forward, const VariantFrame& wanted,
+                                   const std::vector<double>& frame_ms,
+                                   const std::function<ConductorMotion(int)>& motion_of_frame,
+                                   std::vector<std::string>& failed);
+
 struct StaticVariant {
   VariantFrame frame;
   ecg::EcgRecord leads;    // the 12 leads at every Vm frame
   Eigen::MatrixXd bspm_mV; // body-surface nodes x Vm frames
 };
-// The conductor moved once to the frame's geometry (one remesh, one factorization), then the
-// forward problem for every frame of Vm (field vm_mV on the EP nodes).
-StaticVariant evaluate_static_variant(MovingTorsoForward& forward, const ConductorMotion& motion,
-                                      const io::XdmfReader& vm_frames, const VariantFrame& frame);
+// The forward problem on the conductor as moved to the frame (one factorization) for every
+// frame of Vm (field vm_mV on the EP nodes).
+StaticVariant evaluate_static_variant(MovingTorsoForward& forward, const io::XdmfReader& vm_frames,
+                                      const VariantFrame& frame);
 
 } // namespace beatfield

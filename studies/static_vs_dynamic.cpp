@@ -294,11 +294,23 @@ void run_static_vs_dynamic(const Config& cfg, RunFolder& run, bool quiet,
     throw FileError(dyn / "leads.csv", "has " + std::to_string(configs[0].leads.num_samples()) +
                                            " samples but vm_frames.xdmf " +
                                            std::to_string(vm.frames()) + " frames");
-  for (const VariantFrame& f : frames) {
-    RunFolder::Stage stage(run, "static_" + f.name);
+  nlohmann::json moved_frames = nlohmann::json::array(); // variants on a frame next to theirs
+  for (const VariantFrame& wanted : frames) {
+    RunFolder::Stage stage(run, "static_" + wanted.name);
+    std::vector<std::string> failed;
+    const VariantFrame f = move_to_variant_frame(
+        forward, wanted, heart_frames.times(),
+        [&](int k) { return motion.motion(heart_frames.field(k, "displacement_mm")); }, failed);
     say("static " + f.name + ": the geometry at " + std::to_string(f.t_ms) + " ms");
-    const Eigen::Matrix3Xd u = heart_frames.field(f.heart_frame, "displacement_mm");
-    StaticVariant s = evaluate_static_variant(forward, motion.motion(u), vm, f);
+    if (!failed.empty()) {
+      for (const std::string& why : failed)
+        std::fprintf(stderr, "warning: static %s: the conductor could not be built at the %s\n",
+                     f.name.c_str(), why.c_str());
+      moved_frames.push_back(
+          {{"variant", f.name}, {"wanted_ms", wanted.t_ms}, {"t_ms", f.t_ms}, {"because", failed}});
+      run.set_info("static_frames_moved", moved_frames);
+    }
+    StaticVariant s = evaluate_static_variant(forward, vm, f);
     ecg::write_ecg_csv(run.file("leads_" + f.name + ".csv"), s.leads);
     run.set_metric("frame_" + f.name + "_ms", f.t_ms);
     configs.push_back({f.name, std::move(s.leads), std::move(s.bspm_mV), {}});

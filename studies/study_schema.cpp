@@ -364,7 +364,9 @@ const Schema& study_schema() {
                           "moving heart: a frame whose conductor cannot be built (a cell the "
                           "untangling leaves inverted, a layer that fails) is solved on the last "
                           "frame's conductor, counted in conductor_held_frames, up to this many "
-                          "frames in a row; then the beat stops with the error (0: stop at once)"));
+                          "frames in a row; then the beat stops with the error (0: stop at once). "
+                          "A static variant takes the nearest heart frame within this many that "
+                          "can be built (static_frames_moved in manifest.json)"));
     s.add(integer_setting("forward.kept_factor_iterations", 20, 0, 10000,
                           "moving heart: a frame whose layer was carried along keeps the last "
                           "factorization as the preconditioner of CG on its conductor, until a "

@@ -6,6 +6,7 @@
 #include "core/error.hpp"
 #include "data/model_labels.hpp"
 #include "studies/moving_torso_forward.hpp"
+#include "studies/static_variants.hpp"
 #include "studies/study_schema.hpp"
 #include "test_helpers.hpp"
 
@@ -122,51 +123,105 @@ TEST(MovingTorsoForward, PassiveTissueSlidesOnTheSacInsteadOfCrossingIt) {
   EXPECT_LE(nearer(after, 0.5 - 1e-6), nearer(before, 0.5));
 }
 
-// A frame whose conductor cannot be built (the base descending 4 mm with nothing holding the
-// fat off the sac: through the cavity wall, as above) is solved on the last frame's conductor,
-// its leads exactly the last frame's; one frame more than forward.max_held_frames in a row stops
-// with the error, and a frame that moves again resets the count.
-TEST(MovingTorsoForward, AFrameWhoseConductorCannotBeBuiltIsSolvedOnTheLastOne) {
-  const data::HeartModel& model = test::coarse_model();
-  const TetMesh& m = model.conductor;
-  const BidomainConductivity sigma = bidomain_from_monodomain(0.5, 0.3);
-  MovingTorsoForward moving(
-      model,
-      Config::resolve(study_schema(), "",
-                      {"forward.sac_clearance_mm=0", "forward.max_held_frames=1"}),
-      sigma);
-  auto motion = [&](const Eigen::Matrix3Xd& u) {
+// Motions of the coarse model's conductor: the heart shifted 1 mm (a valid frame) and the base
+// descending 4 mm, which with nothing holding the fat off the sac (forward.sac_clearance_mm = 0)
+// crosses the cavity wall, so that its conductor cannot be built.
+struct ValidAndFailingMotion {
+  explicit ValidAndFailingMotion(const data::HeartModel& model) : m(model.conductor) {
+    shift = Eigen::Matrix3Xd::Zero(3, m.num_points()), descent = shift;
+    shift.row(0).setConstant(1.0); // mm
+    double base = 0;
+    for (int i : model.ep_to_conductor)
+      base = std::max(base, model.height_above_apex_mm(m.points.col(i)));
+    for (int i = 0; i < m.num_points(); ++i)
+      descent.col(i) = -4.0 *
+                       std::clamp(model.height_above_apex_mm(m.points.col(i)) / base, 0.0, 1.0) *
+                       model.long_axis;
+  }
+  ConductorMotion motion(const Eigen::Matrix3Xd& u) const {
     ConductorMotion c{u, std::vector<char>(m.num_points(), 0), {}};
     for (int cell = 0; cell < m.num_cells(); ++cell)
       for (int k = 0; k < 4; ++k)
         c.from_solid[m.cells(k, cell)] |= data::is_myocardium(m.labels[cell]);
     for (const char* name : {"fibre", "sheet"}) c.fibre_frame[name] = m.point_data.at(name);
     return c;
-  };
-  Eigen::Matrix3Xd shift = Eigen::Matrix3Xd::Zero(3, m.num_points()), descent = shift;
-  shift.row(0).setConstant(1.0); // mm: a valid frame
-  double base = 0;
-  for (int i : model.ep_to_conductor)
-    base = std::max(base, model.height_above_apex_mm(m.points.col(i)));
-  for (int i = 0; i < m.num_points(); ++i)
-    descent.col(i) = -4.0 *
-                     std::clamp(model.height_above_apex_mm(m.points.col(i)) / base, 0.0, 1.0) *
-                     model.long_axis;
+  }
+  const TetMesh& m;
+  Eigen::Matrix3Xd shift, descent;
+};
+
+MovingTorsoForward holding_one_frame(const data::HeartModel& model) {
+  return MovingTorsoForward(
+      model,
+      Config::resolve(study_schema(), "",
+                      {"forward.sac_clearance_mm=0", "forward.max_held_frames=1"}),
+      bidomain_from_monodomain(0.5, 0.3));
+}
+
+// A frame whose conductor cannot be built is solved on the last frame's conductor, its leads
+// exactly the last frame's; one frame more than forward.max_held_frames in a row stops with the
+// error, and a frame that moves again resets the count.
+TEST(MovingTorsoForward, AFrameWhoseConductorCannotBeBuiltIsSolvedOnTheLastOne) {
+  const data::HeartModel& model = test::coarse_model();
+  const ValidAndFailingMotion frames(model);
+  MovingTorsoForward moving = holding_one_frame(model);
   Eigen::VectorXd vm(model.ep.num_points());
   for (int i = 0; i < vm.size(); ++i)
     vm[i] = model.ep.points(2, i) > model.apex_mm.z() + 40 ? 20 : -85;
 
-  ASSERT_TRUE(moving.move_or_hold(motion(shift)));
+  ASSERT_TRUE(moving.move_or_hold(frames.motion(frames.shift)));
   const TetMesh moved = moving.conductor();
   const Eigen::VectorXd last = moving.solve(vm).electrodes_mV;
-  EXPECT_FALSE(moving.move_or_hold(motion(descent)));
+  EXPECT_FALSE(moving.move_or_hold(frames.motion(frames.descent)));
   std::printf("held: %s\n", moving.held_because().c_str());
   EXPECT_FALSE(moving.held_because().empty());
   EXPECT_EQ((moving.conductor().points - moved.points).norm(), 0.0);
   EXPECT_EQ((moving.solve(vm).electrodes_mV - last).norm(), 0.0);
-  EXPECT_THROW(moving.move_or_hold(motion(descent)), Error);
-  ASSERT_TRUE(moving.move_or_hold(motion(shift)));
-  EXPECT_FALSE(moving.move_or_hold(motion(descent)));
+  EXPECT_THROW(moving.move_or_hold(frames.motion(frames.descent)), Error);
+  ASSERT_TRUE(moving.move_or_hold(frames.motion(frames.shift)));
+  EXPECT_FALSE(moving.move_or_hold(frames.motion(frames.descent)));
+}
+
+// A static variant whose own heart frame cannot be built takes the nearest one that can, within
+// forward.max_held_frames (1 here) frames, the earlier at equal distance; the conductor is then
+// that frame's own. Error naming every frame tried when none can be built.
+TEST(MovingTorsoForward, AStaticVariantWhoseFrameCannotBeBuiltTakesTheNearestThatCan) {
+  const data::HeartModel& model = test::coarse_model();
+  const ValidAndFailingMotion frames(model);
+  const std::vector<double> times = {0, 4, 8, 12};
+  auto motion_of = [&](const std::vector<int>& failing) {
+    return [&, failing](int k) {
+      const bool fails = std::find(failing.begin(), failing.end(), k) != failing.end();
+      return frames.motion(fails ? frames.descent : (0.5 * k) * frames.shift);
+    };
+  };
+  MovingTorsoForward moving = holding_one_frame(model);
+  std::vector<std::string> failed;
+  const VariantFrame f =
+      move_to_variant_frame(moving, {"endsystolic", 4, 1}, times, motion_of({1}), failed);
+  EXPECT_EQ(f.name, "endsystolic");
+  EXPECT_EQ(f.heart_frame, 0);
+  EXPECT_EQ(f.t_ms, 0);
+  ASSERT_EQ(failed.size(), 1u);
+  EXPECT_NE(failed[0].find("frame at 4.0"), std::string::npos) << failed[0];
+  MovingTorsoForward direct = holding_one_frame(model);
+  direct.move(frames.motion(0 * frames.shift));
+  EXPECT_EQ((moving.conductor().points - direct.conductor().points).norm(), 0.0);
+  // The earlier neighbour fails too: the later one.
+  failed.clear();
+  EXPECT_EQ(move_to_variant_frame(moving, {"endsystolic", 4, 1}, times, motion_of({0, 1}), failed)
+                .heart_frame,
+            2);
+  EXPECT_EQ(failed.size(), 2u);
+  failed.clear();
+  try {
+    move_to_variant_frame(moving, {"endsystolic", 4, 1}, times, motion_of({0, 1, 2}), failed);
+    ADD_FAILURE() << "no frame could be built, and no error";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    for (const char* t : {"frame at 0.0", "frame at 4.0", "frame at 8.0", "max_held_frames"})
+      EXPECT_NE(what.find(t), std::string::npos) << what;
+  }
 }
 
 } // namespace

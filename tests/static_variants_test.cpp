@@ -111,8 +111,8 @@ TEST(StaticVariants, EachVariantReproducesTheDynamicLeadsAtItsOwnFrame) {
   ASSERT_GT(scale, 0.1);
   for (int f = 0; f < frames; ++f) {
     const VariantFrame frame{"frame" + std::to_string(f), heart.times()[f], f};
-    const StaticVariant s = evaluate_static_variant(
-        forward, motion.motion(heart.field(f, "displacement_mm")), series, frame);
+    forward.move(motion.motion(heart.field(f, "displacement_mm")));
+    const StaticVariant s = evaluate_static_variant(forward, series, frame);
     ASSERT_EQ(s.leads.num_samples(), frames);
     EXPECT_EQ(s.bspm_mV.cols(), frames);
     for (int k = 0; k < frames; ++k) {
